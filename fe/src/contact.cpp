@@ -403,8 +403,18 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     // part) is not followed: the part re-expanding would otherwise read as a penetration.
     hit.track = self && own_element(m, master.face_element[size_t(best)], s) ? -1 : best;
     const auto& face = master.faces[size_t(best)];
-    const double k = std::min(master.stiffness[size_t(best)], slave.node_stiffness_cap[si]) *
-                     edge_weight(master.boundary_edges[size_t(best)], bp.xi, bp.eta);
+    double k = std::min(master.stiffness[size_t(best)], slave.node_stiffness_cap[si]);
+    if (ci.soft_scale > 0 && dt > 0) {
+      // floor on every node the spring touches: soft_scale (m / dt^2 - 8 cap) = soft_scale m (1 - (dt / dt_e)^2)
+      // / dt^2, the share of the node's stability margin left by its elements (cap = 0.125 m / dt_e^2)
+      const double idt2 = 1.0 / (dt * dt);
+      double floor = m.mass[size_t(s)] * idt2 - 8 * slave.node_stiffness_cap[si];
+      const auto& loc = master.face_local[size_t(best)];
+      for (int a = 0; a < 4; ++a)
+        floor = std::min(floor, m.mass[size_t(face[size_t(a)])] * idt2 - 8 * master.node_stiffness_cap[size_t(loc[size_t(a)])]);
+      k = std::max(k, ci.soft_scale * floor);
+    }
+    k *= edge_weight(master.boundary_edges[size_t(best)], bp.xi, bp.eta);
     double fn = -k * bp.gap;  // > 0
     // relative velocity of the slave node with respect to the contact point
     Vec3 vm{0, 0, 0};
@@ -599,6 +609,8 @@ void build_contacts(Model& m) {
       throw InputError(what + ": friction coefficients and decay must be >= 0");
     if (!(ci.penalty_scale > 0)) throw InputError(what + ": penalty scale must be > 0");
     if (!(ci.damping_ratio >= 0 && ci.damping_ratio <= 1)) throw InputError(what + ": damping ratio must be in [0, 1]");
+    if (!(ci.soft_scale >= 0 && ci.soft_scale <= 0.125))
+      throw InputError(what + ": soft scale must be in [0, 0.125] (above, contact would lower the stable time step)");
     ci.surface_a = extract_surface(m, ci.parts_a, ci.penalty_scale);
     if (ci.kind != ContactInterface::Kind::SingleSurface) ci.surface_b = extract_surface(m, ci.parts_b, ci.penalty_scale);
     if (ci.surface_a.faces.empty()) throw InputError(what + ": side a has no exterior faces");

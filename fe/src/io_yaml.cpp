@@ -793,7 +793,7 @@ void Reader::loads(const Map& top) {
   for (size_t i = 0; i < section.size(); ++i) {
     Map m(src_, section[i], idx("contacts", i));
     m.allow({"name", "type", "parts_a", "parts_b", "mu_static", "mu_dynamic", "decay", "penalty_scale",
-             "damping_ratio"});
+             "damping_ratio", "soft_scale"});
     ContactInterface ci;
     ci.name = m.str("name", "contact" + std::to_string(i + 1));
     m.set_what("contact '" + ci.name + "'");
@@ -814,10 +814,12 @@ void Reader::loads(const Map& top) {
     ci.decay = m.num("decay", 0.0);
     ci.penalty_scale = m.num("penalty_scale", 0.1);
     ci.damping_ratio = m.num("damping_ratio", 0.0);
+    ci.soft_scale = m.num("soft_scale", 0.0);
     m.check(ci.mu_static >= 0 && ci.mu_dynamic >= 0, "mu_static", "friction coefficients must be >= 0");
     m.check(ci.decay >= 0, "decay", "must be >= 0 s/m");
     m.check(ci.penalty_scale > 0, "penalty_scale", "must be > 0");
     m.check(ci.damping_ratio >= 0 && ci.damping_ratio <= 1, "damping_ratio", "must be in [0, 1]");
+    m.check(ci.soft_scale >= 0 && ci.soft_scale <= 0.125, "soft_scale", "must be in [0, 0.125]");
     md.contacts.push_back(ci);
   }
 }

@@ -69,7 +69,8 @@ struct BodyInfo {
   MobilizedBodyIndex mobod;
   const MobilizedBody* mb = nullptr;  // cached handle (set after realizeTopology)
   double mass_kg = 0;
-  Vec3 com_B;
+  Vec3 com_B;          // folded into Ground: the centre of mass in W
+  bool folded = false; // a segment folded into Ground (no body, no applied force)
 };
 // One free DOF for the joint-resistance force: global q / u indices.
 struct Dof {
@@ -242,6 +243,9 @@ struct OccupantModel::Impl {
   std::vector<Segment> segments;
   std::vector<JointInfo> joints;
   std::vector<BodyInfo> bodies;
+  std::vector<int> seg_parent;  // per segment: the segment it hangs on (-1: Ground or a patch body)
+  double folded_mass = 0;       // segments folded into Ground: total mass and first mass moment (W)
+  Vec3 folded_mc{0};
   std::vector<BodyShape> body_shapes;
   std::vector<PartShape> parts;
   std::vector<ContactRecord> fixed_recs;  // constant contacts of the shapes fixed in W (contacts())
@@ -263,7 +267,9 @@ struct OccupantModel::Impl {
 
   void body_transforms(const State& s, std::vector<Transform>& X) const {
     X.resize(bodies.size());
-    for (std::size_t i = 0; i < bodies.size(); ++i) X[i] = bodies[i].mb->getBodyTransform(s);
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (!bodies[i].folded) X[i] = bodies[i].mb->getBodyTransform(s);
+      else X[i] = Transform();  // Ground
   }
 
   // Stick-spring state of every (shape, part) pair: 3 stretch components per pair, then t_prev.
@@ -464,6 +470,7 @@ public:
     if (g_eff.normSqr() != 0) {
       for (std::size_t i = 0; i < m_->bodies.size(); ++i) {
         const BodyInfo& b = m_->bodies[i];
+        if (b.folded) continue;
         const Vec3 f = b.mass_kg * g_eff;
         bodyForces[b.mobod] += SpatialVec(cross(scr.X_WB[i].R() * b.com_B, f), f);
       }
@@ -549,6 +556,10 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
       throw std::invalid_argument("applied_torque_Nm: '" + name + "' is not a free joint of the model");
 
   std::map<std::string, MobilizedBodyIndex> mobod_of;
+  // Links folded into Ground (fold_ground_welds): their fixed pose in W.
+  std::map<std::string, Transform> folded_X;
+  const bool fold = spec.fold_ground_welds && spec.root == OccupantSpec::Root::welded && spec.patch_mounts.empty();
+  std::map<std::string, int> segment_of;
   std::map<std::string, int> n_children;
   for (const auto& J : m.urdf.joints) n_children[J.parent]++;
   auto link = [&](const std::string& name) -> const UrdfLink& {
@@ -571,10 +582,29 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
     const auto& I = L.inertia_kgm2;
     return L.com_L_m == Vec3d{0, 0, 0} && I[3] == 0 && I[4] == 0 && I[5] == 0 && I[0] == I[1] && I[1] == I[2];
   };
-  auto add_body = [&](const UrdfLink& L, MobilizedBodyIndex idx, bool virt, double mass, const Vec3& com) {
+  // parent: the URDF link it hangs on ("" for the root or a patch body). X_folded: the pose in W of
+  // a link folded into Ground (then idx is Ground and com is in the link frame).
+  auto add_body = [&](const UrdfLink& L, MobilizedBodyIndex idx, bool virt, double mass, const Vec3& com,
+                      const std::string& parent, const Transform* X_folded = nullptr) {
     mobod_of[L.name] = idx;
-    m.segments.push_back({L.name, idx, virt, L.mass_kg});
-    m.bodies.push_back({idx, nullptr, mass, com});
+    segment_of[L.name] = static_cast<int>(m.segments.size());
+    m.seg_parent.push_back(parent.empty() || !segment_of.count(parent) ? -1 : segment_of.at(parent));
+    Segment seg;
+    seg.name = L.name;
+    seg.mobod = idx;
+    seg.is_virtual = virt;
+    seg.mass_kg = L.mass_kg;
+    BodyInfo b{idx, nullptr, mass, com, false};
+    if (X_folded) {
+      folded_X[L.name] = *X_folded;
+      seg.folded = b.folded = true;
+      seg.X_BS = *X_folded;
+      b.com_B = *X_folded * com;
+      m.folded_mass += mass;
+      m.folded_mc += mass * b.com_B;
+    }
+    m.segments.push_back(seg);
+    m.bodies.push_back(b);
   };
   auto add_joint = [&](std::size_t ji, MobilizedBodyIndex idx, int coord, double sign, bool is_locked) {
     const UrdfJoint& J = m.urdf.joints[ji];
@@ -648,11 +678,15 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
     const MassProperties mp = mass_props(root);
     m.total_mass += root.mass_kg;
     MobilizedBodyIndex idx;
-    if (spec.root == OccupantSpec::Root::free)
-      idx = MobilizedBody::Free(m.matter.Ground(), Transform(), Body::Rigid(mp), Transform()).getMobilizedBodyIndex();
-    else
-      idx = MobilizedBody::Weld(m.matter.Ground(), X_root, Body::Rigid(mp), Transform()).getMobilizedBodyIndex();
-    add_body(root, idx, false, mp.getMass(), mp.getMassCenter());
+    if (fold) {
+      add_body(root, GroundIndex, false, mp.getMass(), mp.getMassCenter(), "", &X_root);
+    } else {
+      if (spec.root == OccupantSpec::Root::free)
+        idx = MobilizedBody::Free(m.matter.Ground(), Transform(), Body::Rigid(mp), Transform()).getMobilizedBodyIndex();
+      else
+        idx = MobilizedBody::Weld(m.matter.Ground(), X_root, Body::Rigid(mp), Transform()).getMobilizedBodyIndex();
+      add_body(root, idx, false, mp.getMass(), mp.getMassCenter(), "");
+    }
   }
 
   for (std::size_t ji = 0; ji < joints.size(); ++ji) {
@@ -663,10 +697,15 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
         m.matter.updMobilizedBody(mount >= 0 ? m.patch_bodies[static_cast<std::size_t>(mount)] : mobod_of.at(J.parent));
     // On a patch body (origin at the patch centre of mass, axes W): the URDF joint frame in the
     // zero posture, expressed there.
+    // On a parent folded into Ground: the joint frame in W.
+    const auto pf = folded_X.find(J.parent);
     const Transform X_PJ =
         mount >= 0 ? Transform(Rotation(), -v(spec.patch_mounts[static_cast<std::size_t>(mount)].com_W_m)) *
                          m.X_W_link0.at(J.parent) * Transform(rpy_rotation(J.rpy_P_rad), v(J.xyz_P_m))
-                   : Transform(rpy_rotation(J.rpy_P_rad), v(J.xyz_P_m));
+        : pf != folded_X.end() ? pf->second * Transform(rpy_rotation(J.rpy_P_rad), v(J.xyz_P_m))
+                               : Transform(rpy_rotation(J.rpy_P_rad), v(J.xyz_P_m));
+    const bool on_folded = pf != folded_X.end();
+    const std::string parent_link = mount >= 0 ? std::string() : J.parent;
 
     // A 2- or 3-revolute group through one point with lumpable intermediate links?
     std::vector<std::size_t> grp{ji};
@@ -723,10 +762,17 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
       }
       const Rotation R_JF(R, true);  // columns orthonormal by construction
       MobilizedBodyIndex idx;
+      bool folded_here = false;
       if (n_locked > 0) {
         Transform X_PF = X_PJ;
         for (std::size_t g : grp) X_PF = X_PF * Transform(Rotation(locked_angle(joints[g]), UnitVec3(v(joints[g].axis))), Vec3(0));
-        idx = MobilizedBody::Weld(parent, X_PF, body, Transform()).getMobilizedBodyIndex();
+        if (on_folded) {
+          add_body(C, GroundIndex, false, mass, mcom / mass, parent_link, &X_PF);
+          folded_here = true;
+          idx = GroundIndex;
+        } else {
+          idx = MobilizedBody::Weld(parent, X_PF, body, Transform()).getMobilizedBodyIndex();
+        }
       } else if (grp.size() == 3) {
         idx = MobilizedBody::Gimbal(parent, X_PJ * Transform(R_JF, Vec3(0)), body, Transform(R_JF, Vec3(0)))
                   .getMobilizedBodyIndex();
@@ -734,7 +780,7 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
         idx = MobilizedBody::Universal(parent, X_PJ * Transform(R_JF, Vec3(0)), body, Transform(R_JF, Vec3(0)))
                   .getMobilizedBodyIndex();
       }
-      add_body(C, idx, false, mass, mcom / mass);
+      if (!folded_here) add_body(C, idx, false, mass, mcom / mass, parent_link);
       for (std::size_t g = 0; g < grp.size(); ++g)
         add_joint(grp[g], idx, static_cast<int>(g), g == 2 ? s3 : 1.0, n_locked > 0);
       ji = grp.back();
@@ -747,9 +793,15 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
     const Body body = Body::Rigid(mp);
     MobilizedBodyIndex idx;
     const bool is_locked = J.type == UrdfJoint::Type::fixed || locked(J.name);
+    const bool virt = L.name.find("_v") != std::string::npos && L.mass_kg < 0.01 && L.collisions.empty();
     if (is_locked) {
       Transform X_PF = X_PJ;
       if (J.type != UrdfJoint::Type::fixed) X_PF = X_PJ * Transform(Rotation(locked_angle(J), UnitVec3(v(J.axis))), Vec3(0));
+      if (on_folded) {
+        add_body(L, GroundIndex, virt, mp.getMass(), mp.getMassCenter(), parent_link, &X_PF);
+        if (J.type != UrdfJoint::Type::fixed) add_joint(ji, GroundIndex, 0, 1.0, true);
+        continue;
+      }
       idx = MobilizedBody::Weld(parent, X_PF, body, Transform()).getMobilizedBodyIndex();
     } else {
       // Pin rotates about the common z axis of F and M: align z with the URDF axis.
@@ -757,15 +809,14 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
       idx = MobilizedBody::Pin(parent, X_PJ * Transform(R_JA, Vec3(0)), body, Transform(R_JA, Vec3(0)))
                 .getMobilizedBodyIndex();
     }
-    const bool virt = L.name.find("_v") != std::string::npos && L.mass_kg < 0.01 && L.collisions.empty();
-    add_body(L, idx, virt, mp.getMass(), mp.getMassCenter());
+    add_body(L, idx, virt, mp.getMass(), mp.getMassCenter(), parent_link);
     if (J.type != UrdfJoint::Type::fixed) add_joint(ji, idx, 0, 1.0, is_locked);
   }
 
   // Patch bodies loaded by this model's gravity and pulse (after the segments: body_shapes index
   // the first bodies by segment).
   for (std::size_t p = 0; p < m.patch_bodies.size(); ++p)
-    if (spec.patch_mounts[p].body_loads) m.bodies.push_back({m.patch_bodies[p], nullptr, spec.patch_mounts[p].mass_kg, Vec3(0)});
+    if (spec.patch_mounts[p].body_loads) m.bodies.push_back({m.patch_bodies[p], nullptr, spec.patch_mounts[p].mass_kg, Vec3(0), false});
 
   // Collision shapes of the segments (URDF <collision>, cylinders read as capsules).
   for (std::size_t si = 0; si < m.segments.size(); ++si) {
@@ -775,7 +826,7 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
       b.segment = static_cast<int>(si);
       b.body = static_cast<int>(si);  // segments and bodies are built in the same order
       b.mobod = m.segments[si].mobod;
-      b.X_BS = Transform(rpy_rotation(c.rpy_L_rad), v(c.xyz_L_m));
+      b.X_BS = m.segments[si].X_BS * Transform(rpy_rotation(c.rpy_L_rad), v(c.xyz_L_m));
       b.kind = c.shape;
       b.radius_m = c.size_m[0];
       b.half_length_m = c.shape == UrdfCollision::Shape::capsule ? 0.5 * c.size_m[1] : 0.0;
@@ -845,7 +896,7 @@ OccupantModel::OccupantModel(const OccupantSpec& spec) : impl_(std::make_unique<
   // Global q / u indices of the free DOFs (fixed once the model stage is realized: no
   // model-stage options are ever changed).
   const State& s0 = m.system.getDefaultState();
-  for (BodyInfo& b : m.bodies) b.mb = &m.matter.getMobilizedBody(b.mobod);
+  for (BodyInfo& b : m.bodies) b.mb = &m.matter.getMobilizedBody(b.mobod);  // folded: Ground
   for (const JointInfo& j : m.joints) {
     if (j.locked) continue;
     const MobilizedBody& mb = m.matter.getMobilizedBody(j.mobod);
@@ -916,7 +967,44 @@ double OccupantModel::joint_rate_radps(const State& s, int j) const {
   return J.locked ? 0.0 : J.sign * impl_->matter.getMobilizedBody(J.mobod).getOneU(s, MobilizerUIndex(J.coord));
 }
 double OccupantModel::total_mass_kg() const { return impl_->total_mass; }
-Vec3 OccupantModel::com_W_m(const State& s) const { return impl_->matter.calcSystemMassCenterLocationInGround(s); }
+Vec3 OccupantModel::com_W_m(const State& s) const {
+  const Impl& m = *impl_;
+  if (m.folded_mass == 0) return m.matter.calcSystemMassCenterLocationInGround(s);
+  const double M = m.matter.getNumBodies() > 1 ? m.matter.calcSystemMass(s) : 0.0;  // the bodies that move
+  const Vec3 mc = M > 0 ? M * m.matter.calcSystemMassCenterLocationInGround(s) : Vec3(0);
+  return (mc + m.folded_mc) / (M + m.folded_mass);
+}
+Transform OccupantModel::segment_pose_W(const State& s, int i) const {
+  const Segment& seg = impl_->segments.at(static_cast<std::size_t>(i));
+  return seg.folded ? seg.X_BS : impl_->matter.getMobilizedBody(seg.mobod).getBodyTransform(s);
+}
+SpatialVec OccupantModel::segment_reaction_W(const State& s, int i) const {
+  const Impl& m = *impl_;
+  const Segment& seg = m.segments.at(static_cast<std::size_t>(i));
+  if (!seg.folded) return m.matter.getMobilizedBody(seg.mobod).findMobilizerReactionOnBodyAtMInGround(s);
+  // Static balance of the folded segment (at rest in W): R = sum of the child loads (shifted to this
+  // origin) - the applied forces (gravity and pulse at the centre of mass, fixed contacts).
+  const Vec3 o = seg.X_BS.p();
+  SpatialVec R(Vec3(0), Vec3(0));
+  for (std::size_t c = 0; c < m.segments.size(); ++c) {
+    if (m.seg_parent[c] != i) continue;
+    const SpatialVec Rc = segment_reaction_W(s, static_cast<int>(c));
+    const Vec3 pc = segment_pose_W(s, static_cast<int>(c)).p();
+    R[0] += Rc[0] + cross(pc - o, Rc[1]);
+    R[1] += Rc[1];
+  }
+  const BodyInfo& b = m.bodies[static_cast<std::size_t>(i)];
+  const Vec3 f = b.mass_kg * (v(m.spec.gravity_W_mps2) - v(m.spec.pulse.a_base_W_mps2(s.getTime())));
+  R[0] -= cross(b.com_B - o, f);
+  R[1] -= f;
+  for (const ContactRecord& r : m.fixed_recs) {
+    if (r.segment != i) continue;
+    const Vec3 F = v(r.force_W_N);
+    R[0] -= cross(v(r.point_W_m) - o, F);
+    R[1] -= F;
+  }
+  return R;
+}
 double OccupantModel::mechanical_energy_J(const State& s) const {
   return impl_->system.calcKineticEnergy(s) + impl_->system.calcPotentialEnergy(s);
 }

@@ -23,9 +23,8 @@ SectionLoad section(const OccupantModel& m, const State& s, const char* segment,
     L.axial_tension_N = nan;
     return L;
   }
-  const MobilizedBody& mb = m.matter().getMobilizedBody(m.segments()[static_cast<std::size_t>(i)].mobod);
-  const SpatialVec r = mb.findMobilizerReactionOnBodyAtMInGround(s);
-  const Rotation& R_GB = mb.getBodyRotation(s);
+  const SpatialVec r = m.segment_reaction_W(s, i);
+  const Rotation R_GB = m.segment_pose_W(s, i).R();
   L.moment_Nm = d3(~R_GB * r[0]);
   L.force_N = d3(~R_GB * r[1]);
   L.axial_tension_N = tension_sign * L.force_N[2];
@@ -65,16 +64,17 @@ SectionLoad cut_section_load(const OccupantModel& m, const State& s, const std::
   const Inertia I_cm = Inertia(Vec3(I[0], I[1], I[2]), Vec3(I[3], I[4], I[5])).reexpress(~R_LI);  // in B
   const Mat33 I_P_B = mu * (1 - f) * (1 - f) * I_cm.toMat33();
 
-  const MobilizedBody& mb = m.matter().getMobilizedBody(m.segments()[static_cast<std::size_t>(is)].mobod);
-  const MobilizedBody& child = m.matter().getMobilizedBody(m.segments()[static_cast<std::size_t>(ic)].mobod);
-  const Transform& X = mb.getBodyTransform(s);
+  const Segment& seg = m.segments()[static_cast<std::size_t>(is)];
+  const MobilizedBody& mb = m.matter().getMobilizedBody(seg.mobod);
+  const Transform X = m.segment_pose_W(s, is);
   const Rotation& R = X.R();
-  const Vec3 w = mb.getBodyAngularVelocity(s), alpha = mb.getBodyAngularAcceleration(s);
-  const Vec3 a_P = mb.findStationAccelerationInGround(s, r_P_B);
+  // A segment folded into Ground is at rest.
+  const Vec3 w = seg.folded ? Vec3(0) : mb.getBodyAngularVelocity(s), alpha = seg.folded ? Vec3(0) : mb.getBodyAngularAcceleration(s);
+  const Vec3 a_P = seg.folded ? Vec3(0) : mb.findStationAccelerationInGround(s, r_P_B);
   const Vec3d ab = m.a_base_W_mps2(s.getTime());
   const Vec3 g_eff = v3(m.spec().gravity_W_mps2) - v3(ab);
-  const SpatialVec R_D = child.findMobilizerReactionOnBodyAtMInGround(s);  // on the distal body, at D
-  const Vec3 C = X * C_B, r_P = X * r_P_B, r_D = child.getBodyOriginLocation(s);
+  const SpatialVec R_D = m.segment_reaction_W(s, ic);  // on the distal body, at D
+  const Vec3 C = X * C_B, r_P = X * r_P_B, r_D = m.segment_pose_W(s, ic).p();
   const Mat33 I_P = R.asMat33() * I_P_B * (~R).asMat33();
   Vec3 F = m_P * (a_P - g_eff) + R_D[1];
   Vec3 M = I_P * alpha + cross(w, I_P * w) + cross(r_P - C, m_P * (a_P - g_eff)) + cross(r_D - C, R_D[1]) + R_D[0];
@@ -97,12 +97,14 @@ Channels compute_channels(const OccupantModel& m, const State& s) {
   c.time_s = s.getTime();
   const int h = m.segment_index("head");
   if (h >= 0) {
-    const MobilizedBody& mb = m.matter().getMobilizedBody(m.segments()[static_cast<std::size_t>(h)].mobod);
+    const Segment& seg = m.segments()[static_cast<std::size_t>(h)];
+    const MobilizedBody& mb = m.matter().getMobilizedBody(seg.mobod);
     const Vec3d ab = m.a_base_W_mps2(s.getTime());
-    const Vec3 a_W = mb.findStationAccelerationInGround(s, mb.getBodyMassCenterStation(s)) + Vec3(ab[0], ab[1], ab[2]);
-    const Rotation& R = mb.getBodyRotation(s);
+    const Vec3 a_rel = seg.folded ? Vec3(0) : mb.findStationAccelerationInGround(s, mb.getBodyMassCenterStation(s));
+    const Vec3 a_W = a_rel + Vec3(ab[0], ab[1], ab[2]);
+    const Rotation R = m.segment_pose_W(s, h).R();
     c.head_a_H_mps2 = d3(~R * a_W);
-    c.head_w_H_radps = d3(~R * mb.getBodyAngularVelocity(s));
+    c.head_w_H_radps = d3(seg.folded ? Vec3(0) : ~R * mb.getBodyAngularVelocity(s));
   } else {
     c.head_a_H_mps2 = c.head_w_H_radps = {nan, nan, nan};
   }
@@ -168,9 +170,9 @@ void OutputWriter::record(const State& s, const Channels& c, double t) {
   }
   channels_ << "\n";
   poses_ << t;
-  for (const auto& seg : model_.segments()) {
-    if (seg.is_virtual) continue;
-    const Transform& X = model_.matter().getMobilizedBody(seg.mobod).getBodyTransform(s);
+  for (std::size_t i = 0; i < model_.segments().size(); ++i) {
+    if (model_.segments()[i].is_virtual) continue;
+    const Transform X = model_.segment_pose_W(s, static_cast<int>(i));
     const Quaternion q = X.R().convertRotationToQuaternion();
     poses_ << "," << X.p()[0] << "," << X.p()[1] << "," << X.p()[2] << "," << q[0] << "," << q[1] << "," << q[2]
            << "," << q[3];

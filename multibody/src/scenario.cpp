@@ -117,6 +117,7 @@ RunSummary run_scenario(const Scenario& sc, const std::string& out_dir) {
   sum.end_time_s = sim.time_s();
   sum.steps = sim.steps_taken();
   for (const auto& seg : model.segments()) {
+    if (seg.folded) continue;  // at rest in W
     const auto& mb = model.matter().getMobilizedBody(seg.mobod);
     sum.max_speed_end_mps = std::max(sum.max_speed_end_mps, mb.findStationVelocityInGround(sim.state(), mb.getBodyMassCenterStation(sim.state())).norm());
   }

@@ -74,8 +74,9 @@ TEST(LoadCells, StandingUnderGravityEqualsTheWeightBelowTheCut) {
   const Vec3 knee = hip + Dk, ankle = knee + Da;
   const Vec3 g(0, 0, -9.80665);
   // Zero angles: the segment frames are W's (checked), so the expected loads need no rotation.
-  const SimTK::Rotation& R_thigh = model.matter().getMobilizedBody(model.segments()[static_cast<std::size_t>(model.segment_index("thigh_l"))].mobod).getBodyRotation(s);
-  const SimTK::Rotation& R_shank = model.matter().getMobilizedBody(model.segments()[static_cast<std::size_t>(model.segment_index("shank_l"))].mobod).getBodyRotation(s);
+  // (Every segment is folded into Ground here: its pose is segment_pose_W, not a body's.)
+  const SimTK::Rotation R_thigh = model.segment_pose_W(s, model.segment_index("thigh_l")).R();
+  const SimTK::Rotation R_shank = model.segment_pose_W(s, model.segment_index("shank_l")).R();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       ASSERT_NEAR(R_thigh[i][j], i == j ? 1.0 : 0.0, 1e-12);
@@ -115,7 +116,7 @@ TEST(LoadCells, SeatedLegUnderAPulseFieldEqualsTheAnalyticStatics) {
   const UrdfModel& u = model.urdf();
   auto link = [&](const char* n) -> const UrdfLink& { return u.links[static_cast<std::size_t>(u.link_index(n))]; };
   auto X = [&](const char* n) {
-    return model.matter().getMobilizedBody(model.segments()[static_cast<std::size_t>(model.segment_index(n))].mobod).getBodyTransform(s);
+    return model.segment_pose_W(s, model.segment_index(n));
   };
   const Vec3 Dk = v(u.joints[static_cast<std::size_t>(u.joint_index("knee_r_flexion"))].xyz_P_m);
   const Vec3 Da = v(u.joints[static_cast<std::size_t>(u.joint_index("ankle_r_dorsiflexion"))].xyz_P_m);
@@ -132,4 +133,33 @@ TEST(LoadCells, SeatedLegUnderAPulseFieldEqualsTheAnalyticStatics) {
                  "tibia lower");
   // The rotated frames matter: the load is not along the femur axis.
   EXPECT_GT(std::abs(c.femur_mid_r.force_N[0]), 50.0);
+}
+
+// The static structure folded into Ground (the default: no Simbody body at all) and built of Weld
+// bodies give the same section loads (the folded segments' loads are their static balance).
+TEST(LoadCells, FoldedAndWeldBodiesGiveTheSameLoads) {
+  OccupantSpec spec = welded_spec();
+  spec.locked_angles_rad = {{"hip_r_flexion", 70 * M_PI / 180}, {"knee_r_flexion", 60 * M_PI / 180},
+                            {"ankle_r_dorsiflexion", -30 * M_PI / 180}, {"hip_r_adduction", 10 * M_PI / 180}};
+  spec.pulse = VehiclePulse({0, 1}, {-98.0665, -98.0665}, {1, 0, 0});
+  OccupantModel folded(spec);
+  spec.fold_ground_welds = false;
+  OccupantModel welds(spec);
+  EXPECT_EQ(folded.matter().getNumBodies(), 1);
+  EXPECT_EQ(welds.matter().getNumBodies(), 1 + static_cast<int>(welds.segments().size()));
+  const Channels a = compute_channels(folded, folded.initial_state());
+  const Channels b = compute_channels(welds, welds.initial_state());
+  const SectionLoad* la[] = {&a.upper_neck, &a.lower_neck, &a.femur_l, &a.femur_r, &a.tibia_l, &a.tibia_r,
+                             &a.femur_mid_l, &a.femur_mid_r, &a.tibia_upper_l, &a.tibia_upper_r, &a.tibia_lower_l, &a.tibia_lower_r};
+  const SectionLoad* lb[] = {&b.upper_neck, &b.lower_neck, &b.femur_l, &b.femur_r, &b.tibia_l, &b.tibia_r,
+                             &b.femur_mid_l, &b.femur_mid_r, &b.tibia_upper_l, &b.tibia_upper_r, &b.tibia_lower_l, &b.tibia_lower_r};
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(la[i]->force_N[k], lb[i]->force_N[k], 1e-9) << i;
+      EXPECT_NEAR(la[i]->moment_Nm[k], lb[i]->moment_Nm[k], 1e-9) << i;
+    }
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.head_a_H_mps2[k], b.head_a_H_mps2[k], 1e-9);
+  const SimTK::Vec3 ca = folded.com_W_m(folded.initial_state()), cb = welds.com_W_m(welds.initial_state());
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(ca[k], cb[k], 1e-12);
+  EXPECT_NEAR(folded.mechanical_energy_J(folded.initial_state()), welds.mechanical_energy_J(welds.initial_state()), 1e-9);
 }

@@ -10,6 +10,14 @@
 // A segment area; LS-DYNA's SOFT=0 formula) capped at 0.125 m / dt_e^2 for the nodes involved
 // (m nodal mass, dt_e their elements' stable dt), so that it never lowers the stable time step.
 // penalty_scale well above 1 therefore gives the stiffest stable contact.
+// Soft-material floor (soft_scale > 0; the idea of LS-DYNA's SOFT=1): k >= soft_scale min_i m_i
+// (1 - (dt / dt_e,i)^2) / dt^2 over the slave node and the segment's nodes i (m_i nodal mass,
+// dt_e,i its elements' stable dt as in the cap, dt the current step). A soft part's own K A^2 / V
+// (a lung, a hollow organ: K ~ 0.1 MPa) gives springs far softer than the part against it, so a
+// node loaded by the organ's inertia slides through them; the floor scales with the step instead.
+// Stability: a node's elements use (2 dt / dt_e)^2 of the limit omega^2 dt^2 < 4; each floor spring
+// adds at most soft_scale (1 - (dt / dt_e)^2) of the 4 (1 - (dt / dt_e)^2) left, so up to
+// 4 / soft_scale springs on one node keep the step stable (soft_scale <= 0.125).
 // Optional normal damping: c = 2 damping_ratio sqrt(k m_slave) on the approach velocity.
 // Friction (Coulomb, elastic-stick): the tangential force is a spring on the tangential slip,
 // kept per slave node, limited to mu |f_n| with mu = mu_d + (mu_s - mu_d) exp(-decay |v_t|).
@@ -69,6 +77,7 @@ struct ContactInterface {
   double decay = 0.0;                        // s/m, exponential static-to-dynamic transition
   double penalty_scale = 0.1;                // scale factor of the default penalty stiffness
   double damping_ratio = 0.0;                // fraction of critical normal damping
+  double soft_scale = 0.0;                   // 0..0.125: stiffness floor soft_scale m_min / dt^2 (0: off)
   // Filled by ModelBuilder::build():
   ContactSurface surface_a, surface_b;
   // Tied: for each node of surface_b, its side-a face (or -1: not tied) and shape functions.

@@ -3,6 +3,10 @@
 // the vehicle, see pulse.hpp). Each URDF link is a Simbody body (mass, CoM, inertia from the URDF);
 // each revolute joint is a MobilizedBody::Pin about the URDF axis (q = angle, dq/dt = u), locked
 // joints are Welds at a given angle, the root link is Free (all-multibody occupant) or welded to W.
+// Welded to W (limbs-and-head chain): the root and every link welded to it through locked joints
+// are folded into Ground (OccupantSpec::fold_ground_welds): no Simbody body, Segment::folded, the
+// segment pose a constant (segment_pose_W), its joint load its static balance (segment_reaction_W);
+// every other body moves exactly as on Weld bodies (tests/multibody/test_fold.cpp).
 // A chain of 2 or 3 revolutes with orthogonal axes through one point, joined by light
 // intermediate links (mass < 10 g, CoM at the joint centre, isotropic inertia, no collision), is
 // built as one MobilizedBody::Universal / Gimbal with the same body-fixed angle sequence, q = u =
@@ -73,6 +77,10 @@ struct OccupantSpec {
   // Non-empty: hybrid occupant (header comment); root must be free; root_p_W_m / root_rpy_W_rad
   // are the pose of the (dropped) URDF root frame, which places the joint points.
   std::vector<PatchMount> patch_mounts;
+  // Bodies welded to Ground (root = welded, and every locked joint below it: the torso of the
+  // limbs-and-head chain) are folded into Ground: no Simbody body of their own (Segment::folded),
+  // the same dynamics for every other body, less work per step. false: each is a Weld body (tests).
+  bool fold_ground_welds = true;
 };
 
 struct Segment {
@@ -80,6 +88,11 @@ struct Segment {
   SimTK::MobilizedBodyIndex mobod;
   bool is_virtual = false;  // light intermediate link of a revolute chain
   double mass_kg = 0;
+  // Folded into Ground (OccupantSpec::fold_ground_welds): mobod is Ground and X_BS is the fixed pose
+  // of the segment (URDF link) frame in W. Otherwise X_BS is the identity: the segment frame is
+  // mobod's body frame. segment_pose_W / segment_reaction_W below handle both cases.
+  bool folded = false;
+  SimTK::Transform X_BS;
 };
 
 struct JointInfo {
@@ -115,6 +128,15 @@ public:
 
   double joint_angle_rad(const SimTK::State& s, int joint) const;
   double joint_rate_radps(const SimTK::State& s, int joint) const;
+
+  // Pose in W of a segment's frame (state realized to Position) and the load that its joint (the
+  // mobilizer, or for a folded segment its weld) applies to it, at the segment frame origin, in W:
+  // {moment, force}, applied mobility forces included (Simbody's convention; state realized to
+  // Acceleration). A folded segment's load is its static balance: the loads of its child segments
+  // minus the model's gravity, pulse and contact forces on it (force elements that the coupling
+  // adds through upd_forces() cannot act on a folded segment).
+  SimTK::Transform segment_pose_W(const SimTK::State& s, int segment) const;
+  SimTK::SpatialVec segment_reaction_W(const SimTK::State& s, int segment) const;
 
   double total_mass_kg() const;  // URDF links built (hybrid: limbs and head; patch masses excluded)
   // Hybrid mounting: the patch bodies (spec.patch_mounts order; empty otherwise) and the URDF

@@ -9,7 +9,11 @@
 // semi_explicit_euler is our own loop (Simbody's SemiExplicitEulerIntegrator's update without its
 // per-step overhead: no second Position realization, no event machinery, no allocation):
 //   u1 = u0 + h udot(t0, q0, u0);  q1 = q0 + h N(q0) u1;  normalize the root quaternion;
-//   t1 = t0 + h;  realize(Acceleration) once -> udot(t1, q1, u1) for the next step.
+//   t1 = t0 + h;  realize(Dynamics) once (kinematics, forces) -> udot(t1, q1, u1) for the next step
+// from our own articulated-body solve of the tree (simulation.cpp: Simbody's recursion in plain
+// doubles, from Simbody's hinge matrices and Coriolis terms; equal to realize(Acceleration) to
+// round-off, tests/multibody/test_forward_dynamics.cpp). Where the matter has constraints,
+// prescribed motion or locked mobilizers, realize(Acceleration) instead.
 // A step towards a target time that is shorter than step_s lands on it exactly.
 // Units: s. Checkpoints: state() returns the whole mutable state; restore() restarts from one.
 #pragma once
@@ -34,7 +38,9 @@ public:
 
   void advance_to(double t_s);        // integrates until time t_s exactly
   void step();                        // one internal step (fixed-step methods: exactly step_s)
-  const SimTK::State& state() const;  // realized at least to Velocity
+  // Realized to Acceleration (semi_explicit_euler: on demand; its udot is Simbody's, equal to the
+  // one the loop integrates to round-off).
+  const SimTK::State& state() const;
   double time_s() const;
   void restore(const SimTK::State& checkpoint);
   long steps_taken() const;
@@ -42,13 +48,18 @@ public:
 
 private:
   void euler_step(double h_s);
+  void realize_udot();  // state_ (any stage) -> realized to Dynamics, udot_ = its accelerations
+
+  struct Aba;  // our articulated-body forward dynamics (simulation.cpp)
 
   const OccupantModel& model_;
   IntegratorSettings settings_;
   std::unique_ptr<SimTK::Integrator> integ_;  // error-controlled methods
-  SimTK::State state_;                        // semi_explicit_euler: the state, realized to Acceleration
-  SimTK::Vector udot_, qdot_;                 // its scratch (no allocation per step)
+  SimTK::State state_;                        // semi_explicit_euler: the state, realized to Dynamics
+  SimTK::Vector udot_, qdot_, u1_;            // its accelerations and scratch (no allocation per step)
+  std::unique_ptr<Aba> aba_;                  // null: Simbody's realize(Acceleration) instead
   bool has_quaternions_ = false;
+  bool y_contiguous_ = false;                 // q and u are the first parts of one array y
   long steps_ = 0;
 };
 
