@@ -188,8 +188,9 @@ class BucketGrid {
   std::vector<int32_t> entries_;
 };
 
-// Penalty weight near the surface's boundary edges: 1 inside, fading linearly to 0 from
-// 1 - kEdgeTolerance to 1 + kEdgeTolerance in the natural coordinate across a boundary edge.
+// Penalty weight near the surface's feature edges: 1 inside, fading linearly to 0 from
+// 1 - kEdgeTolerance to 1 + kEdgeTolerance in the natural coordinate across a feature edge
+// (the caller leaves out the concave ones: there the gap is continuous, see clamp_concave).
 double edge_weight(uint8_t bits, double xi, double eta) {
   if (!bits) return 1.0;
   auto ramp = [](double s) { return std::clamp((1.0 + kEdgeTolerance - s) / (2 * kEdgeTolerance), 0.0, 1.0); };
@@ -199,6 +200,53 @@ double edge_weight(uint8_t bits, double xi, double eta) {
   if (bits & 4u) w *= ramp(eta);   // edge c-d: eta = +1
   if (bits & 8u) w *= ramp(-xi);   // edge d-a: xi = -1
   return w;
+}
+
+// How far a segment reaches beyond an edge, in natural coordinates: kEdgeTolerance beyond its
+// convex edges and its boundary (as the big codes do, so that a node sliding along an edge does
+// not drop in and out of contact while penetrated); kConcaveReach beyond a concave edge, where
+// the projection is clamped to the edge (clamp_concave); `strict`: none beyond a concave edge
+// but a round-off overlap (1e-6, 10 nm on a 20 mm segment).
+constexpr double kConcaveReach = 0.5;
+bool in_range(uint8_t concave, double xi, double eta, bool strict = false) {
+  const double cl = strict ? 1.0 + 1e-6 : 1.0 + kConcaveReach;
+  auto lim = [&](unsigned bit) { return (concave & bit) ? cl : 1.0 + kEdgeTolerance; };
+  return -eta <= lim(1u) && xi <= lim(2u) && eta <= lim(4u) && -xi <= lim(8u);
+}
+
+// Concave edges (valleys): behind both segments near their common edge lies a wedge, between the
+// two normals at the edge, in which neither segment's foot point is on the segment. There the
+// closest point of the surface is on the edge: the projection of a node behind the segment and
+// beyond a concave edge is clamped to that edge (to the closest point of the edge line, or to the
+// vertex beyond two concave edges), the gap is minus the distance to it and the normal points
+// from the node to it. At the wedge's sides this is the plane projection of either segment, and
+// both give the same point inside it, so the gap (and the spring energy) is continuous across
+// the valley; beyond the wedge the neighbour's plane gap is the shallower one (|g| <= the distance
+// to any point of its plane), so the shallowest-segment rule hands the node over.
+void clamp_concave(const Vec3 q[4], Vec3 p, uint8_t concave, Projection& pr) {
+  if (!(pr.gap < 0)) return;
+  const double sx = pr.xi > 1 && (concave & 2u) ? 1.0 : pr.xi < -1 && (concave & 8u) ? -1.0 : 0.0;
+  const double se = pr.eta > 1 && (concave & 4u) ? 1.0 : pr.eta < -1 && (concave & 1u) ? -1.0 : 0.0;
+  if (sx == 0 && se == 0) return;
+  // the free coordinate along the edge: closest point of the edge line, kept in the range
+  auto along = [&](const Vec3& a, const Vec3& b, unsigned lo_bit, unsigned hi_bit) {
+    const Vec3 d = b - a;
+    const double t = 2 * dot(p - a, d) / dot(d, d) - 1;  // -1 at a, +1 at b
+    const double lo = (concave & lo_bit) ? 1.0 : 1.0 + kEdgeTolerance, hi = (concave & hi_bit) ? 1.0 : 1.0 + kEdgeTolerance;
+    return std::clamp(t, -lo, hi);
+  };
+  double xi = sx, eta = se;
+  if (sx != 0 && se == 0) eta = sx > 0 ? along(q[1], q[2], 1u, 4u) : along(q[0], q[3], 1u, 4u);
+  if (se != 0 && sx == 0) xi = se > 0 ? along(q[3], q[2], 8u, 2u) : along(q[0], q[1], 8u, 2u);
+  pr.xi = xi; pr.eta = eta;
+  pr.N[0] = 0.25 * (1 - xi) * (1 - eta); pr.N[1] = 0.25 * (1 + xi) * (1 - eta);
+  pr.N[2] = 0.25 * (1 + xi) * (1 + eta); pr.N[3] = 0.25 * (1 - xi) * (1 + eta);
+  pr.point = pr.N[0] * q[0] + pr.N[1] * q[1] + pr.N[2] * q[2] + pr.N[3] * q[3];
+  const Vec3 d = pr.point - p;
+  const double dist = std::sqrt(dot(d, d));
+  if (!(dist > 0)) return;
+  pr.n = (1.0 / dist) * d;
+  pr.gap = -dist;
 }
 
 // One node-on-segments pass: slaves (nodes of `slave`) against the faces of `master`.
@@ -366,6 +414,9 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     const int32_t* e = sc.cand.data() + sc.cand_start[si + 1];
     int best = -1;
     Projection bp;
+    constexpr int kMaxFront = 16;
+    Vec3 front_point[kMaxFront];
+    int n_front = 0;
     for (auto it = b; it != e; ++it) {
       const int32_t fidx = *it;
       // Cheap rejection: outside the segment's bounding box grown by its search depth.
@@ -374,13 +425,26 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
       const auto& face = master.faces[size_t(fidx)];
       if (self && (face[0] == s || face[1] == s || face[2] == s || face[3] == s)) continue;
       const Vec3 q[4] = {load(x, face[0]), load(x, face[1]), load(x, face[2]), load(x, face[3])};
-      const Projection pr = project(q, p);
-      // Segments are extended by kEdgeTolerance beyond their edges (as the big codes do), so that
-      // a node sliding along an edge does not drop in and out of contact while penetrated.
-      if (std::fabs(pr.xi) > 1.0 + kEdgeTolerance || std::fabs(pr.eta) > 1.0 + kEdgeTolerance) continue;
-      if (!(pr.gap < 0) || pr.gap < -master.depth[size_t(fidx)]) continue;
+      Projection pr = project(q, p);
+      const uint8_t concave = master.concave_edges[size_t(fidx)];
+      if (!in_range(concave, pr.xi, pr.eta)) continue;
+      clamp_concave(q, p, concave, pr);
+      if (!(pr.gap < master.depth[size_t(fidx)]) || pr.gap < -master.depth[size_t(fidx)]) continue;
       if (!(dot(ns[si], pr.n) < -0.5 * std::sqrt(dot(ns[si], ns[si])))) continue;  // not facing the node's surface
+      if (!(pr.gap < 0)) {  // in front of this segment: kept for the convex-corner test below
+        if (n_front < kMaxFront && in_range(concave, pr.xi, pr.eta, true)) front_point[n_front++] = pr.point;
+        continue;
+      }
       if (best < 0 || pr.gap > bp.gap) { best = fidx; bp = pr; }
+    }
+    // Convex corners and edges (the solid is the intersection of the segments' half-spaces there):
+    // a node in front of a segment whose closest point lies next to that of the segment it is
+    // behind (within 0.1 x the latter's depth: the two meet at the corner, topologically or as
+    // coincident nodes of two parts) is outside the solid, so it is not in contact (otherwise the
+    // gap would jump from ~0 to the extended neighbour's depth as it passes the corner).
+    for (int fi = 0; fi < n_front && best >= 0; ++fi) {
+      const Vec3 d = front_point[fi] - bp.point;
+      if (dot(d, d) < std::pow(0.2 * master.depth[size_t(best)], 2)) best = -1;
     }
     if (best < 0) {
       // Penetration check: a node lost by the search while behind the segment it was in contact
@@ -390,8 +454,10 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
       if (lf >= 0) {
         const auto& face = master.faces[size_t(lf)];
         const Vec3 q[4] = {load(x, face[0]), load(x, face[1]), load(x, face[2]), load(x, face[3])};
-        const Projection pr = project(q, p);
-        if (std::fabs(pr.xi) <= 1.0 + kEdgeTolerance && std::fabs(pr.eta) <= 1.0 + kEdgeTolerance && pr.gap < 0) {
+        Projection pr = project(q, p);
+        const uint8_t concave = master.concave_edges[size_t(lf)];
+        if (in_range(concave, pr.xi, pr.eta)) clamp_concave(q, p, concave, pr);
+        if (in_range(concave, pr.xi, pr.eta) && pr.gap < 0) {
           hit.track = lf;
           if (pr.gap < -2 * master.depth[size_t(lf)]) deep = std::min(deep, sii);
         }
@@ -414,7 +480,7 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
         floor = std::min(floor, m.mass[size_t(face[size_t(a)])] * idt2 - 8 * master.node_stiffness_cap[size_t(loc[size_t(a)])]);
       k = std::max(k, ci.soft_scale * floor);
     }
-    k *= edge_weight(master.boundary_edges[size_t(best)], bp.xi, bp.eta);
+    k *= edge_weight(uint8_t(master.boundary_edges[size_t(best)] & ~master.concave_edges[size_t(best)]), bp.xi, bp.eta);
     double fn = -k * bp.gap;  // > 0
     // relative velocity of the slave node with respect to the contact point
     Vec3 vm{0, 0, 0};
@@ -577,8 +643,13 @@ ContactSurface extract_surface(const Model& m, const std::vector<int>& parts, do
     const Vec3 n = cross(q[2] - q[0], q[3] - q[1]);
     return (1.0 / std::sqrt(dot(n, n))) * n;
   };
+  auto centroid = [&](size_t fi) {
+    Vec3 c{0, 0, 0};
+    for (int a = 0; a < 4; ++a) c = c + 0.25 * load(m.X.data(), s.faces[fi][size_t(a)]);
+    return c;
+  };
   for (size_t fi = 0; fi < s.faces.size(); ++fi) {
-    uint8_t bits = 0;
+    uint8_t bits = 0, concave = 0;
     const auto& f = s.faces[fi];
     for (int k = 0; k < 4; ++k) {
       const auto& adj = edge_faces[edge_key(f[size_t(k)], f[size_t((k + 1) % 4)])];
@@ -586,10 +657,14 @@ ContactSurface extract_surface(const Model& m, const std::vector<int>& parts, do
       if (!feature) {
         const size_t other = adj[0] == fi ? adj[1] : adj[0];
         feature = dot(unit_normal(fi), unit_normal(other)) < std::cos(M_PI / 6);
+        // concave (a valley seen from outside): the neighbour rises to this face's outer side
+        if (dot(centroid(other) - centroid(fi), unit_normal(fi)) > 1e-9 * std::sqrt(dot(centroid(other) - centroid(fi), centroid(other) - centroid(fi))))
+          concave = uint8_t(concave | (1u << k));
       }
       if (feature) bits = uint8_t(bits | (1u << k));
     }
     s.boundary_edges.push_back(bits);
+    s.concave_edges.push_back(concave);
   }
   for (int32_t n : s.nodes) s.node_stiffness_cap.push_back(cap(n));
   return s;

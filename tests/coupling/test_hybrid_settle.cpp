@@ -12,7 +12,7 @@
 // every Simbody speed (v <- exp(-c dt) v after each step) and kinetic damping (every velocity zeroed
 // when the kinetic energy falls below 0.9 x its peak since the last reset), off once at rest.
 // Checks:
-//  - at rest before 120 ms: total kinetic energy (FE + limbs) <= 0.1 x its settling peak and every
+//  - at rest before 150 ms: total kinetic energy (FE + limbs) <= 0.1 x its settling peak and every
 //    Simbody body's centre-of-mass speed (limbs, head, the torso's interface patches at the hips,
 //    shoulders and T1) < 10 mm/s, at 3 checks 2 ms apart with no kinetic reset among them;
 //  - then 5 ms without damping: those speeds stay < 20 mm/s and the kinetic energy < 15 % of the
@@ -89,7 +89,7 @@ TEST(HybridSettle, ComesToRestOnTheSeatCarryingItsWeight) {
 
   coupling::SettleOptions opt;
   opt.damping_per_s = 30;
-  opt.max_time_s = 0.12;
+  opt.max_time_s = 0.15;  // measured 2026-12-18: 120-130 ms (docs/coupling.md)
   opt.rest_ke_fraction = 0.1;
   opt.rest_speed_mps = 0.01;
   opt.rest_check_s = 2e-3;

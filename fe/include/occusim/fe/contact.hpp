@@ -29,10 +29,20 @@
 // exact. No penalty, so no compliance and no time-step limit).
 // Sign convention: forces are those acting ON the nodes; the interface resultant reported is the
 // total contact force on side b (single surface: on the nodes acting as slaves).
-// At the master surface's feature edges (its boundary, and folds of more than 30 degrees such as
-// the edges of a box) the penalty fades linearly to zero over 5 % of the segment within and
-// beyond the edge, so that nodes sliding over an edge do not switch a loaded spring on or off
-// (which would inject energy).
+// At the master surface's convex feature edges (its boundary, and convex folds of more than 30
+// degrees such as the edges of a box) the penalty fades linearly to zero over 5 % of the segment
+// within and beyond the edge, so that nodes sliding over an edge do not switch a loaded spring on
+// or off (which would inject energy). Folds (any angle) are continuous too, since the contact
+// picks the shallowest penetrated segment and a jump of that gap puts 1/2 k dg^2 into the model:
+//  * convex fold or corner: segments reach 5 % beyond their edges; a node that lies in front of
+//    (0 <= g < depth) a facing segment whose foot point is within 0.2 x depth of that of the
+//    segment it is behind is outside the solid (the intersection of the half-spaces there), so it
+//    gets no force;
+//  * concave fold (valley: the neighbour rises to the segment's outer side): in the wedge between
+//    the two normals, behind both, no foot point lies on a segment; there the projection is
+//    clamped to the edge (vertex), g = -|x - x_edge| and n points from the node to the edge
+//    point. Both segments give the same point, and at the wedge's sides it is the plane
+//    projection, so g is continuous (test_contact_edges).
 // Search: per pass, candidate lists per slave node (the master segments whose box, grown by the
 // search depth and a margin of 0.1 x the mean box size, contains it), built with a uniform
 // bucket grid (counting sort, buffers reused) and rebuilt only when a node of either surface has
@@ -64,6 +74,9 @@ struct ContactSurface {
   std::vector<uint8_t> boundary_edges;        // per face: bit k set when edge k is a feature edge: on the
                                               // surface's boundary or a fold of more than 30 degrees
                                               // (edges: 0 = a-b, 1 = b-c, 2 = c-d, 3 = d-a)
+  std::vector<uint8_t> concave_edges;         // per face: bit k set when edge k is shared with a face that
+                                              // rises to this face's outer side (a valley: projection
+                                              // clamped to the edge beyond it, no fade)
   std::vector<int32_t> nodes;                 // unique nodes of the surface, ascending
   std::vector<std::array<int32_t, 4>> face_local;  // face nodes as positions in `nodes`
   std::vector<double> node_stiffness_cap;     // per entry of `nodes`: largest contact stiffness, N/m (build)
