@@ -454,10 +454,10 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
       if (lf >= 0) {
         const auto& face = master.faces[size_t(lf)];
         const Vec3 q[4] = {load(x, face[0]), load(x, face[1]), load(x, face[2]), load(x, face[3])};
-        Projection pr = project(q, p);
-        const uint8_t concave = master.concave_edges[size_t(lf)];
-        if (in_range(concave, pr.xi, pr.eta)) clamp_concave(q, p, concave, pr);
-        if (in_range(concave, pr.xi, pr.eta) && pr.gap < 0) {
+        // plane gap, within the segment's range without the reach past concave edges (a node
+        // there lies over the neighbour, which the search would have found)
+        const Projection pr = project(q, p);
+        if (in_range(master.concave_edges[size_t(lf)], pr.xi, pr.eta, true) && pr.gap < 0) {
           hit.track = lf;
           if (pr.gap < -2 * master.depth[size_t(lf)]) deep = std::min(deep, sii);
         }

@@ -17,9 +17,10 @@
 // (secant, Cavanaugh's "stiffness with a 25.4 mm stroke").
 // Asserted: 6 <= k <= 10 N/mm at 20 mm elements (the CI size; ~40-90 s on one thread), and the run
 // is quasi-static: kinetic energy below 15 % of the stored energy at 25.4 mm. Measured
-// 2026-12-12: 20 mm 8.87 N/mm (LSQ slope 5-25.4 mm 5.6 N/mm, KE/E 0.10, 3 477 cycles).
+// 2026-12-12: 20 mm 8.87 N/mm (LSQ slope 5-25.4 mm 5.6 N/mm, KE/E 0.10, 3 477 cycles); 2026-12-18
+// (contact fold fix): 9.16 N/mm (slope 5.64, KE/E 0.097).
 // The 10 mm model is ThoraxStiffness.DISABLED_TenMillimetre (8 822 cycles, ~10 min on an idle
-// core; run with --gtest_also_run_disabled_tests). It FAILS today: 23.0 N/mm with KE/E 0.32, i.e.
+// core; run with --gtest_also_run_disabled_tests). It FAILS today: 23.4 N/mm with KE/E 0.30, i.e.
 // the 1 m/s push is not quasi-static for the 10 mm model and its soft tissues are stiffer than at
 // 20 mm (open item, docs/torso-model.md).
 // Limits: elastic tissues (no viscoelasticity: the rate only enters through inertia); the hub is
