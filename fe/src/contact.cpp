@@ -414,6 +414,7 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     const int32_t* e = sc.cand.data() + sc.cand_start[si + 1];
     int best = -1;
     Projection bp;
+    const double ns_len = std::sqrt(dot(ns[si], ns[si]));
     constexpr int kMaxFront = 16;
     Vec3 front_point[kMaxFront];
     int n_front = 0;
@@ -426,11 +427,15 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
       if (self && (face[0] == s || face[1] == s || face[2] == s || face[3] == s)) continue;
       const Vec3 q[4] = {load(x, face[0]), load(x, face[1]), load(x, face[2]), load(x, face[3])};
       Projection pr = project(q, p);
+      const double depth = master.depth[size_t(fidx)];
+      if (!(pr.gap < depth) || pr.gap < -depth) continue;  // the clamp below only deepens a gap
       const uint8_t concave = master.concave_edges[size_t(fidx)];
       if (!in_range(concave, pr.xi, pr.eta)) continue;
-      clamp_concave(q, p, concave, pr);
-      if (!(pr.gap < master.depth[size_t(fidx)]) || pr.gap < -master.depth[size_t(fidx)]) continue;
-      if (!(dot(ns[si], pr.n) < -0.5 * std::sqrt(dot(ns[si], ns[si])))) continue;  // not facing the node's surface
+      if (pr.gap < 0) {
+        clamp_concave(q, p, concave, pr);
+        if (pr.gap < -depth) continue;
+      }
+      if (!(dot(ns[si], pr.n) < -0.5 * ns_len)) continue;  // not facing the node's surface
       if (!(pr.gap < 0)) {  // in front of this segment: kept for the convex-corner test below
         if (n_front < kMaxFront && in_range(concave, pr.xi, pr.eta, true)) front_point[n_front++] = pr.point;
         continue;
@@ -439,12 +444,13 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     }
     // Convex corners and edges (the solid is the intersection of the segments' half-spaces there):
     // a node in front of a segment whose closest point lies next to that of the segment it is
-    // behind (within 0.1 x the latter's depth: the two meet at the corner, topologically or as
+    // behind (within 0.2 x the latter's depth: the two meet at the corner, topologically or as
     // coincident nodes of two parts) is outside the solid, so it is not in contact (otherwise the
     // gap would jump from ~0 to the extended neighbour's depth as it passes the corner).
     for (int fi = 0; fi < n_front && best >= 0; ++fi) {
       const Vec3 d = front_point[fi] - bp.point;
-      if (dot(d, d) < std::pow(0.2 * master.depth[size_t(best)], 2)) best = -1;
+      const double r = 0.2 * master.depth[size_t(best)];
+      if (dot(d, d) < r * r) best = -1;
     }
     if (best < 0) {
       // Penetration check: a node lost by the search while behind the segment it was in contact
