@@ -46,6 +46,14 @@ struct Projection {
   Vec3 n{0, 0, 0}, point{0, 0, 0};
 };
 
+// Sets (xi, eta), the bilinear shape functions there and the point of the segment they give.
+void place(const Vec3 q[4], double xi, double eta, Projection& r) {
+  r.xi = xi; r.eta = eta;
+  r.N[0] = 0.25 * (1 - xi) * (1 - eta); r.N[1] = 0.25 * (1 + xi) * (1 - eta);
+  r.N[2] = 0.25 * (1 + xi) * (1 + eta); r.N[3] = 0.25 * (1 - xi) * (1 + eta);
+  r.point = r.N[0] * q[0] + r.N[1] * q[1] + r.N[2] * q[2] + r.N[3] * q[3];
+}
+
 Projection project(const Vec3 q[4], Vec3 p) {
   Projection r;
   double xi = 0, eta = 0;
@@ -65,10 +73,7 @@ Projection project(const Vec3 q[4], Vec3 p) {
     eta = std::clamp(eta + deta, -2.0, 2.0);
     if (std::fabs(dxi) + std::fabs(deta) < 1e-10) break;
   }
-  r.xi = xi; r.eta = eta;
-  r.N[0] = 0.25 * (1 - xi) * (1 - eta); r.N[1] = 0.25 * (1 + xi) * (1 - eta);
-  r.N[2] = 0.25 * (1 + xi) * (1 + eta); r.N[3] = 0.25 * (1 - xi) * (1 + eta);
-  r.point = r.N[0] * q[0] + r.N[1] * q[1] + r.N[2] * q[2] + r.N[3] * q[3];
+  place(q, xi, eta, r);
   const Vec3 xx = 0.25 * ((1 - eta) * (q[1] - q[0]) + (1 + eta) * (q[2] - q[3]));
   const Vec3 xe = 0.25 * ((1 - xi) * (q[3] - q[0]) + (1 + xi) * (q[2] - q[1]));
   const Vec3 nn = cross(xx, xe);
@@ -208,9 +213,14 @@ double edge_weight(uint8_t bits, double xi, double eta) {
 // the projection is clamped to the edge (clamp_concave); `strict`: none beyond a concave edge
 // but a round-off overlap (1e-6, 10 nm on a 20 mm segment).
 constexpr double kConcaveReach = 0.5;
+// The natural-coordinate limit across edge `bit`: 1 + kEdgeTolerance past a convex edge or the
+// boundary, `at_concave` past a concave one.
+double edge_limit(uint8_t concave, unsigned bit, double at_concave) {
+  return (concave & bit) ? at_concave : 1.0 + kEdgeTolerance;
+}
 bool in_range(uint8_t concave, double xi, double eta, bool strict = false) {
   const double cl = strict ? 1.0 + 1e-6 : 1.0 + kConcaveReach;
-  auto lim = [&](unsigned bit) { return (concave & bit) ? cl : 1.0 + kEdgeTolerance; };
+  auto lim = [&](unsigned bit) { return edge_limit(concave, bit, cl); };
   return -eta <= lim(1u) && xi <= lim(2u) && eta <= lim(4u) && -xi <= lim(8u);
 }
 
@@ -232,16 +242,12 @@ void clamp_concave(const Vec3 q[4], Vec3 p, uint8_t concave, Projection& pr) {
   auto along = [&](const Vec3& a, const Vec3& b, unsigned lo_bit, unsigned hi_bit) {
     const Vec3 d = b - a;
     const double t = 2 * dot(p - a, d) / dot(d, d) - 1;  // -1 at a, +1 at b
-    const double lo = (concave & lo_bit) ? 1.0 : 1.0 + kEdgeTolerance, hi = (concave & hi_bit) ? 1.0 : 1.0 + kEdgeTolerance;
-    return std::clamp(t, -lo, hi);
+    return std::clamp(t, -edge_limit(concave, lo_bit, 1.0), edge_limit(concave, hi_bit, 1.0));
   };
   double xi = sx, eta = se;
   if (sx != 0 && se == 0) eta = sx > 0 ? along(q[1], q[2], 1u, 4u) : along(q[0], q[3], 1u, 4u);
   if (se != 0 && sx == 0) xi = se > 0 ? along(q[3], q[2], 8u, 2u) : along(q[0], q[1], 8u, 2u);
-  pr.xi = xi; pr.eta = eta;
-  pr.N[0] = 0.25 * (1 - xi) * (1 - eta); pr.N[1] = 0.25 * (1 + xi) * (1 - eta);
-  pr.N[2] = 0.25 * (1 + xi) * (1 + eta); pr.N[3] = 0.25 * (1 - xi) * (1 + eta);
-  pr.point = pr.N[0] * q[0] + pr.N[1] * q[1] + pr.N[2] * q[2] + pr.N[3] * q[3];
+  place(q, xi, eta, pr);
   const Vec3 d = pr.point - p;
   const double dist = std::sqrt(dot(d, d));
   if (!(dist > 0)) return;
@@ -447,10 +453,10 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     // behind (within 0.2 x the latter's depth: the two meet at the corner, topologically or as
     // coincident nodes of two parts) is outside the solid, so it is not in contact (otherwise the
     // gap would jump from ~0 to the extended neighbour's depth as it passes the corner).
+    const double r_corner = best >= 0 ? 0.2 * master.depth[size_t(best)] : 0.0;
     for (int fi = 0; fi < n_front && best >= 0; ++fi) {
       const Vec3 d = front_point[fi] - bp.point;
-      const double r = 0.2 * master.depth[size_t(best)];
-      if (dot(d, d) < r * r) best = -1;
+      if (dot(d, d) < r_corner * r_corner) best = -1;
     }
     if (best < 0) {
       // Penetration check: a node lost by the search while behind the segment it was in contact
@@ -664,8 +670,8 @@ ContactSurface extract_surface(const Model& m, const std::vector<int>& parts, do
         const size_t other = adj[0] == fi ? adj[1] : adj[0];
         feature = dot(unit_normal(fi), unit_normal(other)) < std::cos(M_PI / 6);
         // concave (a valley seen from outside): the neighbour rises to this face's outer side
-        if (dot(centroid(other) - centroid(fi), unit_normal(fi)) > 1e-9 * std::sqrt(dot(centroid(other) - centroid(fi), centroid(other) - centroid(fi))))
-          concave = uint8_t(concave | (1u << k));
+        const Vec3 d = centroid(other) - centroid(fi);
+        if (dot(d, unit_normal(fi)) > 1e-9 * std::sqrt(dot(d, d))) concave = uint8_t(concave | (1u << k));
       }
       if (feature) bits = uint8_t(bits | (1u << k));
     }
