@@ -48,13 +48,18 @@ HybridScenario read_hybrid_scenario(const std::string& file) {
   if (!root["model"] || !root["model"]["hybrid"]) r.fail(root, "missing key 'model: {hybrid: ...}'");
   r.keys(root["model"], "model", {"hybrid"});
   const YAML::Node hy = root["model"]["hybrid"];
-  r.keys(hy, "model: hybrid", {"element_size_mm", "anatomy", "urdf", "joint_limits"});
+  r.keys(hy, "model: hybrid", {"element_size_mm", "organ_interfaces", "anatomy", "urdf", "joint_limits"});
   if (!hy["element_size_mm"]) r.fail(hy, "model: hybrid: missing key 'element_size_mm' (20, 10 or 5)");
   const double h_mm = r.num(hy["element_size_mm"], "model: hybrid: element_size_mm");
   if (h_mm != 20 && h_mm != 10 && h_mm != 5)
     r.fail(hy["element_size_mm"], "model: hybrid: element_size_mm must be 20, 10 or 5 (the torso mesh sizes), not " +
                                       hy["element_size_mm"].as<std::string>());
   spec.element_size_m = h_mm * 1e-3;
+  if (const YAML::Node oi = hy["organ_interfaces"]) {
+    const std::string v = oi.as<std::string>();
+    if (v == "shared") spec.mesh.organ_interfaces = models::MeshOptions::OrganInterfaces::Shared;
+    else if (v != "sliding") r.fail(oi, "model: hybrid: organ_interfaces must be 'sliding' or 'shared', not '" + v + "'");
+  }
   if (hy["anatomy"]) spec.anatomy_path = r.path(hy["anatomy"], "model: hybrid: anatomy");
   if (hy["urdf"]) spec.urdf_path = r.path(hy["urdf"], "model: hybrid: urdf");
   if (hy["joint_limits"]) spec.limits_path = r.path(hy["joint_limits"], "model: hybrid: joint_limits");

@@ -81,6 +81,9 @@ int main(int argc, char** argv) {
   model->add_option("--mapping", mopt.mapping, "YAML mapping of the label map's numbers to part names");
   model->add_option("--out", mopt.output_dir, "output directory")->capture_default_str();
   model->add_flag("--no-smooth", mopt.no_smooth, "skip the boundary smoothing");
+  model->add_option("--organ-interfaces", mopt.organ_interfaces,
+                    "sliding (default: the seed's frictionless organ contacts) or shared (every boundary shares nodes)")
+      ->check(CLI::IsMember({"sliding", "shared"}));
   model->add_flag("--quiet", mopt.quiet, "print nothing but errors");
 
   auto* run = app.add_subcommand("run", "run a scenario (multibody occupant, hybrid occupant or FE model, told by its keys); CSV outputs in --out");

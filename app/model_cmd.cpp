@@ -56,6 +56,7 @@ int run_model(const ModelCmdOptions& opt) {
   const models::Anatomy anatomy = models::read_anatomy(anatomy_path);
   models::MeshOptions mo;
   mo.smooth = !opt.no_smooth;
+  if (opt.organ_interfaces == "shared") mo.organ_interfaces = models::MeshOptions::OrganInterfaces::Shared;
   models::TorsoModel tm;
   if (opt.label_map.empty()) {
     tm = models::build_torso(anatomy, h, mo);

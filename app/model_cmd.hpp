@@ -13,6 +13,7 @@ struct ModelCmdOptions {
   std::string label_map, mapping;  // CT route (both or neither)
   std::string output_dir = "out/model";
   bool no_smooth = false;
+  std::string organ_interfaces = "sliding";  // sliding | shared (models::MeshOptions)
   bool quiet = false;
 };
 

@@ -454,27 +454,29 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     // coincident nodes of two parts) is outside the solid, so it is not in contact (otherwise the
     // gap would jump from ~0 to the extended neighbour's depth as it passes the corner).
     const double r_corner = best >= 0 ? 0.2 * master.depth[size_t(best)] : 0.0;
+    bool outside = false;  // at a convex corner, outside the solid
     for (int fi = 0; fi < n_front && best >= 0; ++fi) {
       const Vec3 d = front_point[fi] - bp.point;
-      if (dot(d, d) < r_corner * r_corner) best = -1;
+      if (dot(d, d) < r_corner * r_corner) { best = -1; outside = true; }
     }
     if (best < 0) {
-      // Penetration check: a node lost by the search while behind the segment it was in contact
-      // with is followed on that segment; deeper than the segment's element thickness
-      // (2 x search depth) it has gone through.
+      // A node lost by the search (deeper than the search depth, or no longer facing) while
+      // behind the segment it was in contact with is followed on that segment, with the same
+      // spring (so that its force does not drop to zero at the search depth); deeper than the
+      // segment's element thickness (2 x search depth) it has gone through.
       const int32_t lf = track[si];
-      if (lf >= 0) {
-        const auto& face = master.faces[size_t(lf)];
-        const Vec3 q[4] = {load(x, face[0]), load(x, face[1]), load(x, face[2]), load(x, face[3])};
-        // plane gap, within the segment's range without the reach past concave edges (a node
-        // there lies over the neighbour, which the search would have found)
-        const Projection pr = project(q, p);
-        if (in_range(master.concave_edges[size_t(lf)], pr.xi, pr.eta, true) && pr.gap < 0) {
-          hit.track = lf;
-          if (pr.gap < -2 * master.depth[size_t(lf)]) deep = std::min(deep, sii);
-        }
-      }
-      continue;
+      if (lf < 0) continue;
+      const auto& face = master.faces[size_t(lf)];
+      const Vec3 q[4] = {load(x, face[0]), load(x, face[1]), load(x, face[2]), load(x, face[3])};
+      // plane gap, within the segment's range without the reach past concave edges (a node
+      // there lies over the neighbour, which the search would have found)
+      const Projection pr = project(q, p);
+      if (!(in_range(master.concave_edges[size_t(lf)], pr.xi, pr.eta, true) && pr.gap < 0)) continue;
+      hit.track = lf;
+      if (pr.gap < -2 * master.depth[size_t(lf)]) deep = std::min(deep, sii);
+      if (outside) continue;
+      best = lf;
+      bp = pr;
     }
     hit.face = best;
     // Single surface: a node caught by a face of its own element (a crushed one-element-thick
@@ -551,6 +553,20 @@ PassResult apply_pass(const ContactInterface& ci, const ContactSurface& slave, c
     res.force_on_master = res.force_on_master - hit.force;
   }
   return res;
+}
+
+// Name of the part of the first element (hexahedron, else shell) holding node n (error messages).
+std::string node_part_name(const Model& m, int32_t n) {
+  for (size_t i = 0; i < m.conn.size(); ++i)
+    if (m.conn[i] == n) return m.parts[size_t(m.element_part[i / 8])].name;
+  for (size_t i = 0; i < m.shell_conn.size(); ++i)
+    if (m.shell_conn[i] == n) return m.parts[size_t(m.shell_part[i / 4])].name;
+  return "?";
+}
+
+// Name of the part of a segment's owner (face_element: hexahedron, or -1 - shell index).
+std::string face_part_name(const Model& m, int32_t owner) {
+  return m.parts[size_t(owner >= 0 ? m.element_part[size_t(owner)] : m.shell_part[size_t(-1 - owner)])].name;
 }
 
 }  // namespace
@@ -794,9 +810,10 @@ void contact_forces(const Model& m, const double* x, const double* v, double dt,
       const int32_t node = p.slave->nodes[si];
       const double gap = project(q, load(x, node)).gap;
       std::ostringstream msg;
-      msg << "contact '" << ci.name << "': node " << m.node_id[size_t(node)] << " penetrates " << -gap * 1e3
-          << " mm, more than its segment's element thickness (" << 2e3 * p.master->depth[size_t(lf)]
-          << " mm), at t = " << time_s << " s";
+      msg << "contact '" << ci.name << "': node " << m.node_id[size_t(node)] << " (part " << node_part_name(m, node)
+          << ") penetrates " << -gap * 1e3 << " mm behind a segment of part "
+          << face_part_name(m, p.master->face_element[size_t(lf)]) << ", more than its element thickness ("
+          << 2e3 * p.master->depth[size_t(lf)] << " mm), at t = " << time_s << " s";
       throw SimulationError(msg.str(), -1, ci.name, time_s);
     }
   }

@@ -124,7 +124,8 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
   for (size_t a = 0; a < nl; ++a)
     for (size_t b = 0; b < nl; ++b)
       share[a * nl + b] = (a == b) || (a > 0 && b > 0 && apart[a] >= 0 && apart[b] >= 0 &&
-                                       an.shares_nodes(apart[a], apart[b]));
+                                       (opt.organ_interfaces == MeshOptions::OrganInterfaces::Shared ||
+                                        an.shares_nodes(apart[a], apart[b])));
 
   const int cx = nx + 1, cy = ny + 1, cz = nz + 1;
   const int64_t ncorner = int64_t(cx) * cy * cz;

@@ -8,12 +8,18 @@
 // motion; tolerance: one stable time step, at which it is detected, + 1 % for the slight
 // deceleration by the soft contact).
 // Control: the same drop at 1 m/s with the default stiff penalty runs to its end without error.
+// Beyond the search depth: a 1 mm cube pushed quasi-statically (one contact call per 0.1 mm, the
+// tracking kept) 0 to 19 mm into a 20 mm plate element: the force on its lowest node stays
+// k |g| (one spring, k constant to 1e-9) past the search depth (10 mm, half the element's
+// thickness), where the search drops the node and the stage follows it on its tracked segment
+// (before: the force fell to zero there, and the node fell through freely).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "fe_test_util.hpp"
+#include "occusim/fe/contact.hpp"
 #include "occusim/fe/error.hpp"
 #include "occusim/fe/solver.hpp"
 
@@ -75,4 +81,39 @@ TEST(ContactPenetration, StiffContactRunsWithoutError) {
   State s = solver.initial_state();
   EXPECT_NO_THROW(EXPECT_TRUE(solver.run(s)));
   EXPECT_GT(s.t, 4e-3 * (1 - 1e-9));
+}
+
+TEST(ContactPenetration, ForceContinuesPastTheSearchDepth) {
+  ModelBuilder b;
+  const int mat = b.add_material(elastic(1e6, 0.3, 1000));
+  const int plate = b.add_part(part_of(mat, "plate")), cube = b.add_part(part_of(mat, "cube"));
+  add_block(b, plate, 1, 1, 1, 0.02, 0.02, 0.02);                           // top face z = 0.02
+  add_block(b, cube, 1, 1, 1, 0.001, 0.001, 0.001, 0.0, 1, 100, 0.0095, 0.0095, 0.02);  // resting on it
+  ContactInterface ci; ci.name = "push"; ci.parts_a = {cube}; ci.parts_b = {plate};
+  b.model().contacts.push_back(ci);
+  const Model m = b.build();
+  Solver solver(m, 1);
+  State st = solver.initial_state();
+  int32_t p_node = -1;  // the cube's lowest node nearest the plate's centre
+  for (int32_t k = 0; k < m.num_nodes(); ++k)
+    if (m.node_id[size_t(k)] > 100 && m.X[size_t(k) * 3 + 2] == 0.02 && m.X[size_t(k) * 3] > 0.01 &&
+        m.X[size_t(k) * 3 + 1] > 0.01)
+      p_node = k;
+  ASSERT_GE(p_node, 0);
+  std::vector<double> v(m.X.size(), 0.0);
+  double k_first = 0;
+  int beyond = 0;
+  for (int i = 1; i <= 190; ++i) {
+    const double depth = 1e-4 * i;
+    std::vector<double> pos = m.X, f(pos.size(), 0.0);
+    for (int32_t k = 0; k < m.num_nodes(); ++k)
+      if (m.node_id[size_t(k)] > 100) pos[size_t(k) * 3 + 2] -= depth;
+    ASSERT_NO_THROW(contact_forces(m, pos.data(), v.data(), 1e-6, st.contact, f.data()));
+    const double fz = f[size_t(p_node) * 3 + 2], k_now = fz / depth;
+    if (i == 1) k_first = k_now;
+    ASSERT_GT(k_first, 0.0);
+    EXPECT_NEAR(k_now, k_first, 1e-9 * k_first) << "depth " << depth * 1e3 << " mm";
+    if (depth > 0.0105) ++beyond;
+  }
+  EXPECT_GT(beyond, 80);  // samples past the search depth
 }

@@ -305,3 +305,35 @@ TEST(TorsoModel, ConnectionsShareNodesAndOrgansSlide) {
   EXPECT_TRUE(organs);   // heart-lung sliding
   EXPECT_TRUE(tissues);  // organs sliding on the visceral fat
 }
+
+// The named simplification MeshOptions::OrganInterfaces::Shared (mesher.hpp): every part boundary
+// shares nodes, so no sliding contact is left; same elements, parts and masses (the nodal masses
+// come from the same element volumes and densities), fewer nodes (no duplicated organ surfaces).
+TEST(TorsoModel, SharedOrganInterfacesLeaveNoSlidingContact) {
+  Built& b = built();
+  MeshOptions opt;
+  opt.organ_interfaces = MeshOptions::OrganInterfaces::Shared;
+  const TorsoModel sh = build_torso(b.anatomy, 0.020, opt);
+  const TorsoModel& sl = b.m20();
+  EXPECT_TRUE(sh.model.contacts.empty());
+  EXPECT_TRUE(sh.sliding_pairs.empty());
+  EXPECT_EQ(sl.model.contacts.size(), 2u);
+  EXPECT_EQ(sh.model.num_elements(), sl.model.num_elements());
+  EXPECT_EQ(sh.model.num_shells(), sl.model.num_shells());
+  EXPECT_LT(sh.model.num_nodes(), sl.model.num_nodes());
+  double m_sh = 0, m_sl = 0;
+  for (double x : sh.model.mass) m_sh += x;
+  for (double x : sl.model.mass) m_sl += x;
+  EXPECT_NEAR(m_sh, m_sl, 1e-4 * m_sl);  // membrane shell areas follow the smoothing
+  // organs that slide in the default model now share nodes (liver and stomach)
+  const auto& m = sh.model;
+  std::set<int32_t> liver, stomach;
+  for (int32_t e = 0; e < m.num_elements(); ++e)
+    for (int k = 0; k < 8; ++k) {
+      if (m.element_part[size_t(e)] == m.find_part("liver")) liver.insert(m.conn[size_t(8 * e + k)]);
+      if (m.element_part[size_t(e)] == m.find_part("stomach")) stomach.insert(m.conn[size_t(8 * e + k)]);
+    }
+  int n = 0;
+  for (int32_t x : liver) n += int(stomach.count(x));
+  EXPECT_GT(n, 0);
+}

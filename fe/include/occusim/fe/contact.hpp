@@ -51,13 +51,15 @@
 // (OpenMP) and the forces are summed serially in slave order: results are bitwise the same for
 // any thread count.
 // Penetration check: a node lost by the search (deeper than the search depth, half the segment's
-// element thickness) while still behind the segment it last touched is followed on that
-// segment; once deeper than the segment's element thickness (solid: V / A, shell: sqrt(A)) the
+// element thickness, or no longer facing it) while still behind the segment it last touched is
+// followed on that segment, with the same spring (its force does not drop to zero at the search
+// depth; not at a convex corner, where it is outside the solid); once deeper than the segment's
+// element thickness (solid: V / A, shell: sqrt(A)) the
 // stage throws SimulationError naming the interface, the node (user id) and the time, before
 // it writes anything (the solver then leaves the state at the last good cycle). Single surface:
 // a node caught by a face of its own element (a crushed one-element-thick part) is not followed.
-// Limits: node-to-surface only (no edge-to-edge); a node deeper than the search depth gets no
-// force (it is only followed for the penetration check).
+// Limits: node-to-surface only (no edge-to-edge); a node deeper than the search depth that the
+// search has not seen in contact before gets no force.
 #pragma once
 #include <array>
 #include <cstdint>

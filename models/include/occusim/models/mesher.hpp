@@ -54,6 +54,13 @@ struct MeshOptions {
   // quasi-static test (seconds, e.g. Cavanaugh 1988) cannot be run long enough for a viscoelastic
   // law to relax; this variant is its long-time limit.
   bool quasi_static = false;
+  // Organ boundaries. Sliding (the seed's rule): organs slide on each other and on the other
+  // tissues (frictionless contact) wherever no shared-node rule joins them. Shared: every part
+  // boundary shares nodes, so there is no sliding contact (the membranes stay): a named
+  // simplification (the torso deforms as one continuum, organs cannot slide within it) for runs
+  // the sliding contacts cannot carry at a coarse size (docs/torso-model.md, "Organ contact
+  // energy": at 20 mm an organ is one or two elements thick).
+  enum class OrganInterfaces { Sliding, Shared } organ_interfaces = OrganInterfaces::Sliding;
 };
 
 struct MeshPart {
