@@ -48,7 +48,8 @@ HybridScenario read_hybrid_scenario(const std::string& file) {
   if (!root["model"] || !root["model"]["hybrid"]) r.fail(root, "missing key 'model: {hybrid: ...}'");
   r.keys(root["model"], "model", {"hybrid"});
   const YAML::Node hy = root["model"]["hybrid"];
-  r.keys(hy, "model: hybrid", {"element_size_mm", "organ_interfaces", "anatomy", "urdf", "joint_limits"});
+  r.keys(hy, "model: hybrid",
+         {"element_size_mm", "organ_interfaces", "min_sliding_interior", "organ_contact", "anatomy", "urdf", "joint_limits"});
   if (!hy["element_size_mm"]) r.fail(hy, "model: hybrid: missing key 'element_size_mm' (20, 10 or 5)");
   const double h_mm = r.num(hy["element_size_mm"], "model: hybrid: element_size_mm");
   if (h_mm != 20 && h_mm != 10 && h_mm != 5)
@@ -59,6 +60,21 @@ HybridScenario read_hybrid_scenario(const std::string& file) {
     const std::string v = oi.as<std::string>();
     if (v == "shared") spec.mesh.organ_interfaces = models::MeshOptions::OrganInterfaces::Shared;
     else if (v != "sliding") r.fail(oi, "model: hybrid: organ_interfaces must be 'sliding' or 'shared', not '" + v + "'");
+  }
+  if (const YAML::Node n = hy["min_sliding_interior"]) {
+    spec.mesh.min_sliding_interior = r.nonneg(n, "model: hybrid: min_sliding_interior");
+    if (spec.mesh.min_sliding_interior > 1) r.fail(n, "model: hybrid: min_sliding_interior must be in [0, 1]");
+  }
+  if (const YAML::Node oc = hy["organ_contact"]) {
+    r.keys(oc, "model: hybrid: organ_contact", {"soft_scale", "damping_ratio"});
+    if (oc["soft_scale"]) {
+      spec.mesh.organ_soft_scale = r.nonneg(oc["soft_scale"], "model: hybrid: organ_contact: soft_scale");
+      if (spec.mesh.organ_soft_scale > 0.125) r.fail(oc["soft_scale"], "model: hybrid: organ_contact: soft_scale must be in [0, 0.125]");
+    }
+    if (oc["damping_ratio"]) {
+      spec.mesh.organ_damping_ratio = r.nonneg(oc["damping_ratio"], "model: hybrid: organ_contact: damping_ratio");
+      if (spec.mesh.organ_damping_ratio > 1) r.fail(oc["damping_ratio"], "model: hybrid: organ_contact: damping_ratio must be in [0, 1]");
+    }
   }
   if (hy["anatomy"]) spec.anatomy_path = r.path(hy["anatomy"], "model: hybrid: anatomy");
   if (hy["urdf"]) spec.urdf_path = r.path(hy["urdf"], "model: hybrid: urdf");

@@ -91,7 +91,8 @@ materials:
   kidney:           {model: table_hyperelastic, density: 1030, poisson: 0.4995, strain: [0, 0.1, 0.2, 0.3], stress_kPa: [0, 4.9, 36.3, 134.4], source: "seed Table 1 kidney (Yamada 1970; no 50 % value)"}
   pancreas:         {model: table_hyperelastic, density: 1030, poisson: 0.4995, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 2.5, 14.7, 58.9, 380.2], source: "ASSUMED liver curve (no pancreas row in the seed's Table 1)"}
   stomach:          {model: table_hyperelastic, density: 1030, poisson: 0.3, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 4.5, 12.7, 28.1, 93.2], source: "seed Table 1 stomach (Yamada 1970); hollow: compressible"}
-  hollow_wall:      {model: table_hyperelastic, density: 1030, poisson: 0.3, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 4.5, 12.7, 28.1, 93.2], source: "ASSUMED stomach curve for esophagus, gall bladder, bladder; hollow: compressible"}
+  hollow_wall:      {model: table_hyperelastic, density: 1030, poisson: 0.3, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 4.5, 12.7, 28.1, 93.2], source: "ASSUMED stomach curve for the esophagus; hollow: compressible"}
+  gasless_wall:     {model: table_hyperelastic, density: 1030, poisson: 0.4995, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 4.5, 12.7, 28.1, 93.2], source: "ASSUMED stomach curve for the bladder (empty: its wall, detrusor muscle) and the gall bladder (wall + bile); no gas inside, so nearly incompressible like the seed's solid organs and the blood-filled vessels"}
   small_intestine:  {model: table_hyperelastic, density: 1030, poisson: 0.3, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 17.7, 38.2, 94.1, 778.6], source: "seed Table 1 small intestine (Yamada 1970); hollow: compressible"}
   large_intestine:  {model: table_hyperelastic, density: 1030, poisson: 0.3, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 16.3, 29.4, 40.9, 163.4], source: "seed Table 1 large intestine (Yamada 1970); hollow: compressible"}
   blood_vessel:     {model: table_hyperelastic, density: 1030, poisson: 0.4995, strain: [0, 0.1, 0.2, 0.3, 0.5], stress_kPa: [0, 14.9, 29.7, 66.9, 193.2], source: "seed Table 1 blood vessel (Yamada 1970); blood-filled: nearly incompressible"}
@@ -894,7 +895,7 @@ parts:
       - ellipsoid: {centre: [0.07, 0.015, 0.225], radii: [0.014, 0.065, 0.035]}
   - name: gall_bladder                # wall + contents
     kind: organ
-    material: hollow_wall
+    material: gasless_wall
     threshold: none
     inside: visceral_fat
     priority: 32
@@ -932,7 +933,7 @@ parts:
                radius: 0.016}
   - name: bladder                     # wall (empty bladder)
     kind: organ
-    material: hollow_wall
+    material: gasless_wall
     threshold: none
     inside: visceral_fat
     priority: 30

@@ -351,7 +351,7 @@ Anatomy read_anatomy(const std::string& path) {
   }
   c.keys(root, {"frame", "target_mass_kg", "target_mass_source", "sample_pitch_m", "thin_fraction",
                 "overlap_tolerance", "containment_tolerance", "required_parts", "materials", "thresholds", "parts",
-                "membranes", "shared_nodes", "voids", "interface_patches", "landmarks"},
+                "membranes", "shared_nodes", "voids", "interface_patches", "landmarks", "organ_contact"},
          "the anatomy file");
   Anatomy a;
   a.file = path;
@@ -362,6 +362,20 @@ Anatomy read_anatomy(const std::string& path) {
   if (root["thin_fraction"]) a.thin_fraction = c.pos(root, "thin_fraction", "anatomy");
   if (root["overlap_tolerance"]) a.overlap_tolerance = c.pos(root, "overlap_tolerance", "anatomy");
   if (root["containment_tolerance"]) a.containment_tolerance = c.pos(root, "containment_tolerance", "anatomy");
+  if (const YAML::Node oc = root["organ_contact"]) {
+    c.keys(oc, {"soft_scale", "damping_ratio", "source"}, "organ_contact");
+    if (oc["soft_scale"]) {
+      a.organ_contact.soft_scale = c.num(oc["soft_scale"], "organ_contact: soft_scale");
+      if (!(a.organ_contact.soft_scale >= 0 && a.organ_contact.soft_scale <= 0.125))
+        c.fail(oc["soft_scale"], "organ_contact: soft_scale must be in [0, 0.125]");
+    }
+    if (oc["damping_ratio"]) {
+      a.organ_contact.damping_ratio = c.num(oc["damping_ratio"], "organ_contact: damping_ratio");
+      if (!(a.organ_contact.damping_ratio >= 0 && a.organ_contact.damping_ratio <= 1))
+        c.fail(oc["damping_ratio"], "organ_contact: damping_ratio must be in [0, 1]");
+    }
+    if (oc["source"]) a.organ_contact.source = oc["source"].as<std::string>();
+  }
 
   // materials
   const YAML::Node mats = root["materials"];

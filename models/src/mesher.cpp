@@ -119,13 +119,29 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
       throw InputError(fmt::format("label volume: part '{}' (label {}) is not a part of the anatomy file {}",
                                    vol.part_names[l], l, an.file));
   }
+  // interior fraction per label: voxels whose six neighbours carry the same label
+  std::vector<int64_t> ninner(nl, 0);
+  for (int k = 1; k + 1 < nz; ++k)
+    for (int j = 1; j + 1 < ny; ++j)
+      for (int i = 1; i + 1 < nx; ++i) {
+        const uint16_t l = vol.at(i, j, k);
+        if (l != 0 && vol.at(i - 1, j, k) == l && vol.at(i + 1, j, k) == l && vol.at(i, j - 1, k) == l &&
+            vol.at(i, j + 1, k) == l && vol.at(i, j, k - 1) == l && vol.at(i, j, k + 1) == l)
+          ++ninner[l];
+      }
+  // an organ whose interior fraction is below the limit is (nearly) one element thick at this
+  // size: its sliding boundaries share nodes instead (MeshOptions::min_sliding_interior)
+  std::vector<uint8_t> glued(nl, 0);
+  for (size_t l = 1; l < nl; ++l)
+    glued[l] = nvox[l] > 0 && opt.organ_interfaces == MeshOptions::OrganInterfaces::Sliding &&
+               double(ninner[l]) < opt.min_sliding_interior * double(nvox[l]);
   // share table between labels
   std::vector<uint8_t> share(nl * nl, 0);
   for (size_t a = 0; a < nl; ++a)
     for (size_t b = 0; b < nl; ++b)
       share[a * nl + b] = (a == b) || (a > 0 && b > 0 && apart[a] >= 0 && apart[b] >= 0 &&
-                                       (opt.organ_interfaces == MeshOptions::OrganInterfaces::Shared ||
-                                        an.shares_nodes(apart[a], apart[b])));
+                                       (opt.organ_interfaces == MeshOptions::OrganInterfaces::Shared || glued[a] ||
+                                        glued[b] || an.shares_nodes(apart[a], apart[b])));
 
   const int cx = nx + 1, cy = ny + 1, cz = nz + 1;
   const int64_t ncorner = int64_t(cx) * cy * cz;
@@ -289,6 +305,8 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
     mp.reference_volume_m3 = ps.reference_volume_m3;
     mp.reference_source = ps.reference_source;
     mp.report_pressure = ps.report_pressure;
+    mp.interior_fraction = double(ninner[l]) / double(nvox[l]);
+    mp.sliding_glued = glued[l] && ps.kind == "organ";
     fe_part[l] = int(tm.parts.size());
     mp.fe_part = fe_part[l];
     tm.parts.push_back(mp);
@@ -393,6 +411,8 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
       fe::ContactInterface ci;
       ci.kind = fe::ContactInterface::Kind::Sliding;
       ci.name = "organs_tissues_sliding";
+      ci.soft_scale = opt.organ_soft_scale >= 0 ? opt.organ_soft_scale : an.organ_contact.soft_scale;
+      ci.damping_ratio = opt.organ_damping_ratio >= 0 ? opt.organ_damping_ratio : an.organ_contact.damping_ratio;
       ci.parts_a.assign(organ_side.begin(), organ_side.end());
       ci.parts_b.assign(tissue_side.begin(), tissue_side.end());
       mb.model().contacts.push_back(ci);
@@ -401,6 +421,8 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
       fe::ContactInterface ci;
       ci.kind = fe::ContactInterface::Kind::SingleSurface;
       ci.name = "organs_sliding";
+      ci.soft_scale = opt.organ_soft_scale >= 0 ? opt.organ_soft_scale : an.organ_contact.soft_scale;
+      ci.damping_ratio = opt.organ_damping_ratio >= 0 ? opt.organ_damping_ratio : an.organ_contact.damping_ratio;
       ci.parts_a.assign(organ_organ.begin(), organ_organ.end());
       mb.model().contacts.push_back(ci);
     }
@@ -612,3 +634,5 @@ TorsoModel build_torso(const Anatomy& anatomy, double h, const MeshOptions& opt)
 }
 
 }  // namespace occusim::models
+
+

@@ -86,6 +86,8 @@ ModelReport make_report(const TorsoModel& tm, const Anatomy& an, const QualityLi
     pr.reference_volume_m3 = mp.reference_volume_m3;
     pr.density_kgpm3 = mp.density_kgpm3;
     pr.report_pressure = mp.report_pressure;
+    pr.interior_fraction = mp.interior_fraction;
+    pr.sliding_glued = mp.sliding_glued;
     std::vector<double> pdt;
     pdt.reserve(size_t(fp.num_elements));
     pr.dt_min_s = 1e30;
@@ -197,6 +199,11 @@ std::string report_text(const ModelReport& r) {
                     p.mass_kg, 1e6 * p.dt_min_s, 1e6 * p.dt_median_s, p.jacobian_min, p.aspect_max, p.warpage_max_deg,
                     p.skew_max_deg, thr));
   }
+  std::string glued;
+  for (const auto& p : r.parts)
+    if (p.sliding_glued) glued += (glued.empty() ? "" : ", ") + fmt::format("{} ({:.0f} % interior)", p.name, 100 * p.interior_fraction);
+  if (!glued.empty())
+    out("\norgans too thin to slide at this size (shared nodes instead of sliding contact): " + glued + "\n");
   out("\ncortical shells (membrane shells on the bone parts' outer voxel faces, sharing the cancellous core's nodes; "
       "mass included in the total) and section-equivalent modulus factors\n");
   for (const auto& p : r.parts) {
@@ -245,13 +252,15 @@ std::string report_json(const ModelReport& r) {
         "{}, \"reference_volume_m3\": {}, \"density_kgpm3\": {}, \"mass_kg\": {}, \"dt_min_s\": {}, \"dt_median_s\": {}, "
         "\"min_jacobian\": {}, \"max_aspect\": {}, \"max_warpage_deg\": {}, \"max_skew_deg\": {}, "
         "\"elements_outside_limits\": {}, \"threshold\": {{\"key\": {}, \"index\": {}, \"value\": {}, \"unit\": {}}}, "
-        "\"reports_pressure\": {}, \"modulus_factor\": {}, \"cortex_shells\": {}, \"cortex_thickness_m\": {}, "
+        "\"reports_pressure\": {}, \"interior_fraction\": {}, \"sliding_glued\": {}, \"modulus_factor\": {}, "
+        "\"cortex_shells\": {}, \"cortex_thickness_m\": {}, "
         "\"cortex_mass_kg\": {}, \"cortex_modulus_factor\": {}, \"cortex_dt_min_s\": {}}}{}\n",
         jstr(p.name), jstr(p.kind), jstr(p.material), p.elements, jnum(p.volume_m3), jnum(p.sampled_volume_m3),
         jnum(p.reference_volume_m3), jnum(p.density_kgpm3), jnum(p.mass_kg), jnum(p.dt_min_s), jnum(p.dt_median_s),
         jnum(p.jacobian_min), jnum(p.aspect_max), jnum(p.warpage_max_deg), jnum(p.skew_max_deg), p.bad_elements,
         jstr(p.threshold_key), jstr(p.threshold_index), jnum(p.threshold_value), jstr(p.threshold_unit),
-        p.report_pressure ? "true" : "false", jnum(p.modulus_factor), p.cortex_shells, jnum(p.cortex_thickness_m),
+        p.report_pressure ? "true" : "false", jnum(p.interior_fraction), p.sliding_glued ? "true" : "false",
+        jnum(p.modulus_factor), p.cortex_shells, jnum(p.cortex_thickness_m),
         jnum(p.cortex_mass_kg), jnum(p.cortex_modulus_factor), jnum(p.cortex_dt_min_s), i + 1 < r.parts.size() ? "," : "");
   }
   s += "  ],\n  \"membranes\": [\n";

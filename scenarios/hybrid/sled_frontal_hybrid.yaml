@@ -10,8 +10,13 @@
 # a URDF torso link = the FE torso) and the thigh support only the thighs. Arms hang at the sides.
 # Units SI, angles in degrees.
 title: hybrid AM50 on a rigid frontal sled bench, settling + 20 g trapezoid
+# Organ contacts for the crash run (docs/torso-model.md, "Organ contact energy"): organs one element
+# thick at 20 mm share nodes (min_sliding_interior: fewer than 5 % interior voxels), the others
+# slide with a soft-material floor and normal damping (ASSUMED, calibrated on this run: floor
+# 1e-4 / 3e-4 / 1e-3 without damping stopped at 102 / 104 / 38 ms of the pulse, 1e-4 with damping
+# 0.2 at 149.6 ms, 1e-4 with 0.3 runs the whole 150 ms).
 model:
-  hybrid: {element_size_mm: 20}
+  hybrid: {element_size_mm: 20, min_sliding_interior: 0.05, organ_contact: {soft_scale: 1.0e-4, damping_ratio: 0.3}}
 posture_deg: {hip_l_flexion: 90, hip_r_flexion: 90, knee_l_flexion: 90, knee_r_flexion: 90,
               elbow_l_flexion: 5.7, elbow_r_flexion: 5.7}
 passive_neutral: posture      # muscle tone holds the initial posture (passive spring neutral)

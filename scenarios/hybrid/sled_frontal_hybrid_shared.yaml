@@ -1,9 +1,10 @@
 # The hybrid sled of sled_frontal_hybrid.yaml (same bench, posture, settling and 20 g pulse) with the
 # torso's organ boundaries meshed with shared nodes (`organ_interfaces: shared`, models::MeshOptions):
 # a named simplification in which the torso deforms as one continuum and organs cannot slide inside
-# it. At 20 mm an organ is one or two elements thick and the seed's sliding organ contacts stop the
-# unbelted 20 g pulse after ~26 ms (docs/torso-model.md, "Organ contact energy"); this variant runs
-# the whole 150 ms pulse, e.g. for the coupled energy balance (tests/app/check_run_hybrid_pulse.sh).
+# it. At 20 mm many organs are one or two elements thick; the sliding contacts carry the unbelted
+# 20 g pulse only with the calibrated crash settings of sled_frontal_hybrid.yaml, with a small
+# margin (docs/torso-model.md, "Organ contact energy"). This variant runs the whole 150 ms pulse
+# robustly (any settling time), e.g. for the coupled energy balance (tests/app/check_run_hybrid_pulse.sh).
 # Frames, geometry and units as in sled_frontal_hybrid.yaml (W = torso frame T: x forward, y left,
 # z up; SI units, angles in degrees).
 title: hybrid AM50 (organs on shared nodes) on a rigid frontal sled bench, settling + 20 g trapezoid

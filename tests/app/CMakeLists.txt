@@ -11,4 +11,4 @@ set_tests_properties(app_run_hybrid PROPERTIES TIMEOUT 600)
 # The whole 150 ms pulse on the hybrid occupant (organs on shared nodes): interface work pairing and
 # the energy balance (issue 6).
 add_test(NAME app_run_hybrid_pulse COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_hybrid_pulse.sh $<TARGET_FILE:occusim> ${PROJECT_SOURCE_DIR})
-set_tests_properties(app_run_hybrid_pulse PROPERTIES TIMEOUT 900)
+set_tests_properties(app_run_hybrid_pulse PROPERTIES TIMEOUT 1500)

@@ -8,7 +8,8 @@
 #  - channels.csv: pulse time 0 .. 0.01 s; head CG acceleration below 50 g (a 10 g ramp in 10 ms);
 #  - interfaces.csv: five interfaces, finite loads; summary.txt states the mass (78 kg +- 1 %);
 #  - energies.csv / analytic_bodies.csv (FE torso, seat forces) and results.pvd written;
-#  - bad input: an unknown element size and a missing pulse file are refused with file:line.
+#  - bad input: an unknown element size, a missing pulse file and an organ contact floor above
+#    0.125 are refused with file:line.
 set -euo pipefail
 exe="$1"; src="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
@@ -77,12 +78,19 @@ msg="$("$exe" run "$out/bad_size.yaml" --out "$out/x" 2>&1)"; rc=$?
 set -e
 echo "$msg"
 test "$rc" -eq 2
-echo "$msg" | grep -q "bad_size.yaml:14: model: hybrid: element_size_mm must be 20, 10 or 5"
+echo "$msg" | grep -q "bad_size.yaml:19: model: hybrid: element_size_mm must be 20, 10 or 5"
 sed 's#\.\./multibody/sled_pulse_20g.csv#no_such_pulse.csv#' "$src/scenarios/hybrid/sled_frontal_hybrid.yaml" > "$out/bad_pulse.yaml"
 set +e
 msg="$("$exe" run "$out/bad_pulse.yaml" --out "$out/y" 2>&1)"; rc=$?
 set -e
 echo "$msg"
 test "$rc" -eq 2
-echo "$msg" | grep -q "bad_pulse.yaml:19: pulse: .*no_such_pulse.csv"
+echo "$msg" | grep -q "bad_pulse.yaml:24: pulse: .*no_such_pulse.csv"
+sed 's/soft_scale: 1.0e-4/soft_scale: 0.5/' "$src/scenarios/hybrid/sled_frontal_hybrid.yaml" > "$out/bad_oc.yaml"
+set +e
+msg="$("$exe" run "$out/bad_oc.yaml" --out "$out/w" 2>&1)"; rc=$?
+set -e
+echo "$msg"
+test "$rc" -eq 2
+echo "$msg" | grep -q "bad_oc.yaml:19: model: hybrid: organ_contact: soft_scale must be in \[0, 0.125\]"
 echo "run hybrid: bad input ok"

@@ -1,27 +1,34 @@
 #!/usr/bin/env bash
 # The whole 150 ms crash pulse on the hybrid occupant with a deformable FE torso (issue 6, "Energy
-# at the interfaces"): `occusim run scenarios/hybrid/sled_frontal_hybrid_shared.yaml` (20 mm torso,
-# organ boundaries on shared nodes, unbelted, 20 g sled pulse; settling shortened to 50 ms, the
-# pulse phase is the scenario's full 150 ms: ~23 000 FE steps, 2-4 min). Asserted:
+# at the interfaces"), two runs of `occusim run` (20 mm torso, unbelted, 20 g sled pulse):
+#  (a) scenarios/hybrid/sled_frontal_hybrid_shared.yaml: organ boundaries on shared nodes, settling
+#      shortened to 50 ms (~23 000 FE steps, 1.5-2 min on 2 threads);
+#  (b) scenarios/hybrid/sled_frontal_hybrid.yaml as it is: the seed's sliding organ contacts with
+#      the scenario's crash settings (organs one element thick glued, floor 1e-4, damping 0.3),
+#      full 120 ms settling (~32 000 steps, ~3 min on 1 thread). Its margin is small (with 50 ms
+#      of settling it stops at 98 ms of the pulse: docs/torso-model.md), so this run also guards
+#      the organ contacts' robustness: a change that breaks it shows here.
+# Asserted for each:
 #  - the run reaches the end of the pulse (channels.csv to 0.15 s) without an error;
 #  - per interface (shoulders, hips, neck base), over the pulse phase: the work done on the FE side
 #    equals the work received by the multibody side within 1 % of its largest |W| (interfaces.csv
 #    <name>_work_fe_J and _work_mb_J, differences from the pulse start);
 #  - the whole model's energy balance error (interfaces.csv balance_error: total energy change minus
 #    the external work, over max(|E0|, |W_ext|, kinetic)) below 2 % at every output;
-#  - an unknown organ_interfaces value is refused (file:line);
 #  - the knee support stops the pelvis (the interfaces carry kN: largest hip force > 1 kN) and the
 #    FE torso deforms (internal energy at the end > 1 J), so the load reaches the torso.
-# Measured 2026-12-18 (full 120 ms settling, 2 threads): worst pairing 6.2e-4 (neck base,
-# 0.22 J of 362 J), balance error max 1.6e-2 (at the pulse start, from the settling), 5.4e-5 at
-# the end.
+# And an unknown organ_interfaces value is refused (file:line).
+# Measured 2026-12-18: (a) worst pairing 6.3e-4 (neck base, 0.23 J of 361 J), balance error max
+# 1.7e-2 (at the pulse start, from the damped settling), +3.6e-5 at the end; (b) worst pairing
+# 6.8e-4 (neck base, 0.25 J of 364 J), balance max 1.6e-2, +4.7e-5 at the end.
 set -euo pipefail
 exe="$1"; src="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-"$exe" run "$src/scenarios/hybrid/sled_frontal_hybrid_shared.yaml" --settle-time 0.05 --threads 2 \
-  --out "$out/hy" > "$out/log.txt" 2>&1 || { cat "$out/log.txt"; exit 1; }
-cat "$out/log.txt"
-python3 - "$out/hy" <<'PY'
+check() {  # scenario, output dir, occusim options
+local scen="$1" dir="$2"; shift 2
+"$exe" run "$src/scenarios/hybrid/$scen" "$@" --out "$dir" > "$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
+cat "$dir.log"
+python3 - "$dir" <<'PY'
 import csv, math, sys
 d = sys.argv[1]
 def table(name):
@@ -56,6 +63,9 @@ assert hip > 1000, f"largest hip interface force {hip:.0f} N: the knee support d
 assert col(h, r, "fe_internal_J")[-1] > 1.0, "the FE torso does not deform"
 print("run hybrid pulse: ok")
 PY
+}
+check sled_frontal_hybrid_shared.yaml "$out/shared" --settle-time 0.05 --threads 2
+check sled_frontal_hybrid.yaml "$out/sliding" --threads 1
 # Bad input: an unknown organ_interfaces value is refused with file:line, exit code 2.
 sed 's/organ_interfaces: shared/organ_interfaces: tied/' "$src/scenarios/hybrid/sled_frontal_hybrid_shared.yaml" > "$out/bad_oi.yaml"
 set +e
@@ -63,5 +73,5 @@ msg="$("$exe" run "$out/bad_oi.yaml" --out "$out/z" 2>&1)"; rc=$?
 set -e
 echo "$msg"
 test "$rc" -eq 2
-echo "$msg" | grep -q "bad_oi.yaml:11: model: hybrid: organ_interfaces must be 'sliding' or 'shared', not 'tied'"
+echo "$msg" | grep -q "bad_oi.yaml:12: model: hybrid: organ_interfaces must be 'sliding' or 'shared', not 'tied'"
 echo "run hybrid pulse: bad input ok"

@@ -157,6 +157,11 @@ TEST(AnatomyFile, ErrorsNameFileAndLine) {
   // a child whose priority is not above its container's
   msg = error_of([&] { read_anatomy(write_tmp("prio.yaml", std::string(kHeader) + ball("ball", 0, 0.05, 5))); });
   EXPECT_NE(msg.find("prio.yaml:14: part 'ball' (priority 5) must have a higher priority"), std::string::npos) << msg;
+  // organ contact floor outside [0, 0.125] (line 1), read when valid
+  msg = error_of([&] { read_anatomy(write_tmp("oc.yaml", std::string("organ_contact: {soft_scale: 0.5}\n") + kHeader)); });
+  EXPECT_NE(msg.find("oc.yaml:1: organ_contact: soft_scale must be in [0, 0.125]"), std::string::npos) << msg;
+  EXPECT_EQ(read_anatomy(write_tmp("oc2.yaml", std::string("organ_contact: {soft_scale: 1.0e-4, damping_ratio: 0.1}\n") + kHeader))
+                .organ_contact.soft_scale, 1e-4);
   // YAML syntax error and missing file
   msg = error_of([&] { read_anatomy(write_tmp("syntax.yaml", "parts: [a, b\n")); });
   EXPECT_NE(msg.find("syntax.yaml:"), std::string::npos) << msg;

@@ -13,6 +13,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "occusim/models/mesher.hpp"
 #include "occusim/models/report.hpp"
@@ -336,4 +337,57 @@ TEST(TorsoModel, SharedOrganInterfacesLeaveNoSlidingContact) {
   int n = 0;
   for (int32_t x : liver) n += int(stomach.count(x));
   EXPECT_GT(n, 0);
+}
+
+// Organs too thin to slide at the mesh size (MeshOptions::min_sliding_interior = 0.05, the crash
+// runs' setting; default 0: every organ slides): an organ with fewer interior voxels than that is
+// nearly everywhere one element thick, and its boundaries share nodes instead of sliding.
+// Measured interior fractions (20 mm): heart 21 %, liver 24 %, stomach 20 %, small intestine 28 %,
+// kidneys 18 %, lungs 14 / 23 %; bladder, duodenum, pancreas, spleen, large intestine 0. At 10 mm
+// only the esophagus, pancreas, duodenum, vena cava and spinal cord are below 5 % (0-3 %).
+TEST(TorsoModel, OrgansTooThinToSlideShareNodes) {
+  Built& b = built();
+  auto part = [](const TorsoModel& t, const std::string& n) -> const MeshPart& {
+    for (const auto& p : t.parts)
+      if (p.name == n) return p;
+    throw std::runtime_error("no part " + n);
+  };
+  MeshOptions glue;
+  glue.min_sliding_interior = 0.05;
+  const TorsoModel g20 = build_torso(b.anatomy, 0.020, glue);
+  for (const char* n : {"bladder", "duodenum", "pancreas", "spleen", "large_intestine", "esophagus"}) {
+    EXPECT_TRUE(part(g20, n).sliding_glued) << n;
+    EXPECT_LT(part(g20, n).interior_fraction, 0.05) << n;
+  }
+  for (const char* n : {"heart", "liver", "stomach", "small_intestine", "kidney_left", "lung_left", "lung_right"}) {
+    EXPECT_FALSE(part(g20, n).sliding_glued) << n;
+    EXPECT_GE(part(g20, n).interior_fraction, 0.05) << n;
+  }
+  const TorsoModel g10 = build_torso(b.anatomy, 0.010, glue);
+  for (const auto& p : g10.parts) {
+    const bool thin = p.name == "esophagus" || p.name == "pancreas" || p.name == "duodenum" || p.name == "vena_cava" ||
+                      p.name == "spinal_cord";
+    if (p.kind == "organ") {
+      EXPECT_EQ(p.sliding_glued, thin) << p.name << " at 10 mm (interior " << p.interior_fraction << ")";
+    }
+  }
+  // a glued organ shares nodes with the organ it touches (the duodenum around the pancreas head);
+  // by default every organ slides (more nodes, no such sharing)
+  auto shared = [](const occusim::fe::Model& m, const std::string& a, const std::string& c) {
+    std::set<int32_t> sa, sc;
+    for (int32_t e = 0; e < m.num_elements(); ++e)
+      for (int k = 0; k < 8; ++k) {
+        if (m.element_part[size_t(e)] == m.find_part(a)) sa.insert(m.conn[size_t(8 * e + k)]);
+        if (m.element_part[size_t(e)] == m.find_part(c)) sc.insert(m.conn[size_t(8 * e + k)]);
+      }
+    int n = 0;
+    for (int32_t x : sa) n += int(sc.count(x));
+    return n;
+  };
+  const TorsoModel& s20 = b.m20();
+  EXPECT_GT(shared(g20.model, "duodenum", "pancreas"), 0);
+  EXPECT_EQ(shared(s20.model, "duodenum", "pancreas"), 0);
+  EXPECT_GT(s20.model.num_nodes(), g20.model.num_nodes());
+  EXPECT_EQ(g20.model.contacts.size(), 2u);
+  for (const auto& p : s20.parts) EXPECT_FALSE(p.sliding_glued) << p.name;
 }

@@ -161,6 +161,12 @@ struct Anatomy {
   std::vector<Region> voids;                       // always background (joint sockets)
   std::vector<PatchSpec> patches;
   std::map<std::string, Vec3> landmarks;           // named points (documentation, tests)
+  // The organs' sliding contacts (fe::ContactInterface of organs_tissues_sliding and organs_sliding):
+  // soft-material floor soft_scale (0..0.125, 0: off) and normal damping ratio.
+  struct OrganContact {
+    double soft_scale = 0.0, damping_ratio = 0.0;
+    std::string source;
+  } organ_contact;
   int find_part(const std::string& name) const;    // -1 if absent
   // true when parts a and b (indices) are joined by shared nodes: neither is an organ, or the
   // pair is listed in shared_nodes.

@@ -61,6 +61,17 @@ struct MeshOptions {
   // the sliding contacts cannot carry at a coarse size (docs/torso-model.md, "Organ contact
   // energy": at 20 mm an organ is one or two elements thick).
   enum class OrganInterfaces { Sliding, Shared } organ_interfaces = OrganInterfaces::Sliding;
+  // Sliding: an organ with fewer than this fraction of interior voxels (all six neighbours its
+  // own) is nearly everywhere one element thick at this size; node-to-segment contact cannot
+  // separate it (a node half-way through is as near its other face: the search depth is half the
+  // element thickness), so its boundaries share nodes (MeshPart::sliding_glued). AM50: at 20 mm
+  // the aorta, vena cava, esophagus, spleen, pancreas, gall bladder, duodenum, large intestine,
+  // bladder and spinal cord; at 10 mm the esophagus, pancreas, duodenum, vena cava and spinal cord. 0 (default): every
+  // organ slides, as in the seed. Crash runs at 20 mm use 0.05 (scenarios/hybrid, docs/torso-model.md).
+  double min_sliding_interior = 0.0;
+  // The organ interfaces' soft-material floor and normal damping ratio (fe::ContactInterface
+  // soft_scale, damping_ratio); < 0: the anatomy file's organ_contact (default: 0, off).
+  double organ_soft_scale = -1, organ_damping_ratio = -1;
 };
 
 struct MeshPart {
@@ -75,6 +86,8 @@ struct MeshPart {
   double reference_volume_m3 = 0;    // published value (anatomy file), 0: none
   std::string reference_source;
   bool report_pressure = false;
+  double interior_fraction = 0;      // voxels whose six neighbours are the part's own
+  bool sliding_glued = false;        // organ too thin to slide at this size: shares nodes (MeshOptions)
   double modulus_factor = 1.0;       // section-equivalent factor on the moduli (PartSpec::section)
   // Cortical shells (PartSpec cortex): membrane shells on the part's outer voxel faces
   std::vector<std::array<int64_t, 4>> cortex_quads;  // node ids; normal outward (bone -> neighbour)
