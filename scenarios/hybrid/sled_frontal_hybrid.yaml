@@ -14,9 +14,10 @@ title: hybrid AM50 on a rigid frontal sled bench, settling + 20 g trapezoid
 # thick at 20 mm share nodes (min_sliding_interior: fewer than 5 % interior voxels), the others
 # slide with a soft-material floor and normal damping (ASSUMED, calibrated on this run: floor
 # 1e-4 / 3e-4 / 1e-3 without damping stopped at 102 / 104 / 38 ms of the pulse, 1e-4 with damping
-# 0.2 at 149.6 ms, 1e-4 with 0.3 runs the whole 150 ms).
+# 0.2 at 149.6 ms; 1e-4 with 0.3 ran the whole 150 ms after 120 ms of settling but stopped at 98 ms
+# after 50 ms; 5e-5 with 0.3 runs the whole pulse after 35, 50 and 120 ms of settling).
 model:
-  hybrid: {element_size_mm: 20, min_sliding_interior: 0.05, organ_contact: {soft_scale: 1.0e-4, damping_ratio: 0.3}}
+  hybrid: {element_size_mm: 20, min_sliding_interior: 0.05, organ_contact: {soft_scale: 5.0e-5, damping_ratio: 0.3}}
 posture_deg: {hip_l_flexion: 90, hip_r_flexion: 90, knee_l_flexion: 90, knee_r_flexion: 90,
               elbow_l_flexion: 5.7, elbow_r_flexion: 5.7}
 passive_neutral: posture      # muscle tone holds the initial posture (passive spring neutral)

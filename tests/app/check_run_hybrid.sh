@@ -78,19 +78,19 @@ msg="$("$exe" run "$out/bad_size.yaml" --out "$out/x" 2>&1)"; rc=$?
 set -e
 echo "$msg"
 test "$rc" -eq 2
-echo "$msg" | grep -q "bad_size.yaml:19: model: hybrid: element_size_mm must be 20, 10 or 5"
+echo "$msg" | grep -q "bad_size.yaml:20: model: hybrid: element_size_mm must be 20, 10 or 5"
 sed 's#\.\./multibody/sled_pulse_20g.csv#no_such_pulse.csv#' "$src/scenarios/hybrid/sled_frontal_hybrid.yaml" > "$out/bad_pulse.yaml"
 set +e
 msg="$("$exe" run "$out/bad_pulse.yaml" --out "$out/y" 2>&1)"; rc=$?
 set -e
 echo "$msg"
 test "$rc" -eq 2
-echo "$msg" | grep -q "bad_pulse.yaml:24: pulse: .*no_such_pulse.csv"
-sed 's/soft_scale: 1.0e-4/soft_scale: 0.5/' "$src/scenarios/hybrid/sled_frontal_hybrid.yaml" > "$out/bad_oc.yaml"
+echo "$msg" | grep -q "bad_pulse.yaml:25: pulse: .*no_such_pulse.csv"
+sed 's/soft_scale: 5.0e-5/soft_scale: 0.5/' "$src/scenarios/hybrid/sled_frontal_hybrid.yaml" > "$out/bad_oc.yaml"
 set +e
 msg="$("$exe" run "$out/bad_oc.yaml" --out "$out/w" 2>&1)"; rc=$?
 set -e
 echo "$msg"
 test "$rc" -eq 2
-echo "$msg" | grep -q "bad_oc.yaml:19: model: hybrid: organ_contact: soft_scale must be in \[0, 0.125\]"
+echo "$msg" | grep -q "bad_oc.yaml:20: model: hybrid: organ_contact: soft_scale must be in \[0, 0.125\]"
 echo "run hybrid: bad input ok"

@@ -4,9 +4,9 @@
 #  (a) scenarios/hybrid/sled_frontal_hybrid_shared.yaml: organ boundaries on shared nodes, settling
 #      shortened to 50 ms (~23 000 FE steps, 1.5-2 min on 2 threads);
 #  (b) scenarios/hybrid/sled_frontal_hybrid.yaml as it is: the seed's sliding organ contacts with
-#      the scenario's crash settings (organs one element thick glued, floor 1e-4, damping 0.3),
-#      full 120 ms settling (~32 000 steps, ~3 min on 1 thread). Its margin is small (with 50 ms
-#      of settling it stops at 98 ms of the pulse: docs/torso-model.md), so this run also guards
+#      the scenario's crash settings (organs one element thick glued, floor 5e-5, damping 0.3),
+#      full 120 ms settling (~32 000 steps, ~3 min on 1 thread). Its margin is small (neighbouring
+#      settings stop before the end of the pulse: docs/torso-model.md), so this run also guards
 #      the organ contacts' robustness: a change that breaks it shows here.
 # Asserted for each:
 #  - the run reaches the end of the pulse (channels.csv to 0.15 s) without an error;
@@ -20,7 +20,7 @@
 # And an unknown organ_interfaces value is refused (file:line).
 # Measured 2026-12-18: (a) worst pairing 6.3e-4 (neck base, 0.23 J of 361 J), balance error max
 # 1.7e-2 (at the pulse start, from the damped settling), +3.6e-5 at the end; (b) worst pairing
-# 6.8e-4 (neck base, 0.25 J of 364 J), balance max 1.6e-2, +4.7e-5 at the end.
+# 6.8e-4 (neck base, of 363 J), balance max 1.6e-2, +4.8e-5 at the end.
 set -euo pipefail
 exe="$1"; src="$2"; out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
