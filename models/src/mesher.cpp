@@ -129,8 +129,10 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
             vol.at(i, j + 1, k) == l && vol.at(i, j, k - 1) == l && vol.at(i, j, k + 1) == l)
           ++ninner[l];
       }
-  // an organ whose interior fraction is below the limit is (nearly) one element thick at this
-  // size: its sliding boundaries share nodes instead (MeshOptions::min_sliding_interior)
+  // a part whose interior fraction is below the limit is (nearly) one element thick at this size:
+  // it shares nodes with every part it touches (MeshOptions::min_sliding_interior). Tissues share
+  // nodes with tissues anyway, so this joins the organs it touches: a thin organ to all its
+  // neighbours, and any organ to a thin tissue (rib, sternum, vertebra, disc, skin) it touches.
   std::vector<uint8_t> glued(nl, 0);
   for (size_t l = 1; l < nl; ++l)
     glued[l] = nvox[l] > 0 && opt.organ_interfaces == MeshOptions::OrganInterfaces::Sliding &&
@@ -306,7 +308,7 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
     mp.reference_source = ps.reference_source;
     mp.report_pressure = ps.report_pressure;
     mp.interior_fraction = double(ninner[l]) / double(nvox[l]);
-    mp.sliding_glued = glued[l] && ps.kind == "organ";
+    mp.sliding_glued = glued[l];
     fe_part[l] = int(tm.parts.size());
     mp.fe_part = fe_part[l];
     tm.parts.push_back(mp);
@@ -407,12 +409,15 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
         tissue_side.insert(oa ? pr.second : pr.first);
       }
     }
+    // contact parameters of both organ interfaces: the scenario's (MeshOptions) or the anatomy file's
+    const double organ_soft = opt.organ_soft_scale >= 0 ? opt.organ_soft_scale : an.organ_contact.soft_scale;
+    const double organ_damping = opt.organ_damping_ratio >= 0 ? opt.organ_damping_ratio : an.organ_contact.damping_ratio;
     if (!organ_side.empty()) {
       fe::ContactInterface ci;
       ci.kind = fe::ContactInterface::Kind::Sliding;
       ci.name = "organs_tissues_sliding";
-      ci.soft_scale = opt.organ_soft_scale >= 0 ? opt.organ_soft_scale : an.organ_contact.soft_scale;
-      ci.damping_ratio = opt.organ_damping_ratio >= 0 ? opt.organ_damping_ratio : an.organ_contact.damping_ratio;
+      ci.soft_scale = organ_soft;
+      ci.damping_ratio = organ_damping;
       ci.parts_a.assign(organ_side.begin(), organ_side.end());
       ci.parts_b.assign(tissue_side.begin(), tissue_side.end());
       mb.model().contacts.push_back(ci);
@@ -421,8 +426,8 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
       fe::ContactInterface ci;
       ci.kind = fe::ContactInterface::Kind::SingleSurface;
       ci.name = "organs_sliding";
-      ci.soft_scale = opt.organ_soft_scale >= 0 ? opt.organ_soft_scale : an.organ_contact.soft_scale;
-      ci.damping_ratio = opt.organ_damping_ratio >= 0 ? opt.organ_damping_ratio : an.organ_contact.damping_ratio;
+      ci.soft_scale = organ_soft;
+      ci.damping_ratio = organ_damping;
       ci.parts_a.assign(organ_organ.begin(), organ_organ.end());
       mb.model().contacts.push_back(ci);
     }
@@ -634,5 +639,3 @@ TorsoModel build_torso(const Anatomy& anatomy, double h, const MeshOptions& opt)
 }
 
 }  // namespace occusim::models
-
-

@@ -203,7 +203,7 @@ std::string report_text(const ModelReport& r) {
   for (const auto& p : r.parts)
     if (p.sliding_glued) glued += (glued.empty() ? "" : ", ") + fmt::format("{} ({:.0f} % interior)", p.name, 100 * p.interior_fraction);
   if (!glued.empty())
-    out("\norgans too thin to slide at this size (shared nodes instead of sliding contact): " + glued + "\n");
+    out("\nparts too thin to slide at this size (shared nodes with every part they touch, no sliding contact): " + glued + "\n");
   out("\ncortical shells (membrane shells on the bone parts' outer voxel faces, sharing the cancellous core's nodes; "
       "mass included in the total) and section-equivalent modulus factors\n");
   for (const auto& p : r.parts) {

@@ -83,6 +83,22 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
   return rows;
 }
 
+// Nodes of the hexahedra of part `name` in m, and the number two parts share.
+std::set<int32_t> part_nodes(const occusim::fe::Model& m, const std::string& name) {
+  const int p = m.find_part(name);
+  std::set<int32_t> s;
+  for (int32_t e = 0; e < m.num_elements(); ++e)
+    if (m.element_part[size_t(e)] == p)
+      for (int k = 0; k < 8; ++k) s.insert(m.conn[size_t(8 * e + k)]);
+  return s;
+}
+int shared_node_count(const occusim::fe::Model& m, const std::string& a, const std::string& c) {
+  const auto sa = part_nodes(m, a), sc = part_nodes(m, c);
+  int n = 0;
+  for (int32_t x : sa) n += int(sc.count(x));
+  return n;
+}
+
 }  // namespace
 
 TEST(TorsoModel, MassMatchesTheAm50TrunkAndAgreesAcrossSizes) {
@@ -249,20 +265,8 @@ TEST(TorsoModel, InterfacePatchesSitAtTheUrdfJoints) {
 TEST(TorsoModel, ConnectionsShareNodesAndOrgansSlide) {
   Built& b = built();
   const auto& m = b.m10().model;
-  auto nodes_of = [&](const std::string& name) {
-    const int p = m.find_part(name);
-    std::set<int32_t> s;
-    for (int32_t e = 0; e < m.num_elements(); ++e)
-      if (m.element_part[size_t(e)] == p)
-        for (int k = 0; k < 8; ++k) s.insert(m.conn[size_t(8 * e + k)]);
-    return s;
-  };
-  auto shared = [&](const std::string& a, const std::string& c) {
-    const auto sa = nodes_of(a), sc = nodes_of(c);
-    int n = 0;
-    for (int32_t x : sa) n += int(sc.count(x));
-    return n;
-  };
+  auto nodes_of = [&](const std::string& name) { return part_nodes(m, name); };
+  auto shared = [&](const std::string& a, const std::string& c) { return shared_node_count(m, a, c); };
   // the seed's shared-node pairs
   EXPECT_GT(shared("aorta", "heart"), 0);
   // rib cartilage and ribs share nodes (seed): every cartilage with its rib; 8-10 with the one above
@@ -327,16 +331,7 @@ TEST(TorsoModel, SharedOrganInterfacesLeaveNoSlidingContact) {
   for (double x : sl.model.mass) m_sl += x;
   EXPECT_NEAR(m_sh, m_sl, 1e-4 * m_sl);  // membrane shell areas follow the smoothing
   // organs that slide in the default model now share nodes (liver and stomach)
-  const auto& m = sh.model;
-  std::set<int32_t> liver, stomach;
-  for (int32_t e = 0; e < m.num_elements(); ++e)
-    for (int k = 0; k < 8; ++k) {
-      if (m.element_part[size_t(e)] == m.find_part("liver")) liver.insert(m.conn[size_t(8 * e + k)]);
-      if (m.element_part[size_t(e)] == m.find_part("stomach")) stomach.insert(m.conn[size_t(8 * e + k)]);
-    }
-  int n = 0;
-  for (int32_t x : liver) n += int(stomach.count(x));
-  EXPECT_GT(n, 0);
+  EXPECT_GT(shared_node_count(sh.model, "liver", "stomach"), 0);
 }
 
 // Organs too thin to slide at the mesh size (MeshOptions::min_sliding_interior = 0.05, the crash
@@ -373,20 +368,9 @@ TEST(TorsoModel, OrgansTooThinToSlideShareNodes) {
   }
   // a glued organ shares nodes with the organ it touches (the duodenum around the pancreas head);
   // by default every organ slides (more nodes, no such sharing)
-  auto shared = [](const occusim::fe::Model& m, const std::string& a, const std::string& c) {
-    std::set<int32_t> sa, sc;
-    for (int32_t e = 0; e < m.num_elements(); ++e)
-      for (int k = 0; k < 8; ++k) {
-        if (m.element_part[size_t(e)] == m.find_part(a)) sa.insert(m.conn[size_t(8 * e + k)]);
-        if (m.element_part[size_t(e)] == m.find_part(c)) sc.insert(m.conn[size_t(8 * e + k)]);
-      }
-    int n = 0;
-    for (int32_t x : sa) n += int(sc.count(x));
-    return n;
-  };
   const TorsoModel& s20 = b.m20();
-  EXPECT_GT(shared(g20.model, "duodenum", "pancreas"), 0);
-  EXPECT_EQ(shared(s20.model, "duodenum", "pancreas"), 0);
+  EXPECT_GT(shared_node_count(g20.model, "duodenum", "pancreas"), 0);
+  EXPECT_EQ(shared_node_count(s20.model, "duodenum", "pancreas"), 0);
   EXPECT_GT(s20.model.num_nodes(), g20.model.num_nodes());
   EXPECT_EQ(g20.model.contacts.size(), 2u);
   for (const auto& p : s20.parts) EXPECT_FALSE(p.sliding_glued) << p.name;

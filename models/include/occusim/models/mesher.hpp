@@ -61,10 +61,12 @@ struct MeshOptions {
   // the sliding contacts cannot carry at a coarse size (docs/torso-model.md, "Organ contact
   // energy": at 20 mm an organ is one or two elements thick).
   enum class OrganInterfaces { Sliding, Shared } organ_interfaces = OrganInterfaces::Sliding;
-  // Sliding: an organ with fewer than this fraction of interior voxels (all six neighbours its
+  // Sliding: a part with fewer than this fraction of interior voxels (all six neighbours its
   // own) is nearly everywhere one element thick at this size; node-to-segment contact cannot
   // separate it (a node half-way through is as near its other face: the search depth is half the
-  // element thickness), so its boundaries share nodes (MeshPart::sliding_glued). AM50: at 20 mm
+  // element thickness), so it shares nodes with every part it touches (MeshPart::sliding_glued):
+  // a thin organ with all its neighbours, and any organ with a thin tissue it touches (ribs,
+  // sternum, vertebrae, discs, skin are one element thick at 20 mm). Organs glued, AM50: at 20 mm
   // the aorta, vena cava, esophagus, spleen, pancreas, gall bladder, duodenum, large intestine,
   // bladder and spinal cord; at 10 mm the esophagus, pancreas, duodenum, vena cava and spinal cord. 0 (default): every
   // organ slides, as in the seed. Crash runs at 20 mm use 0.05 (scenarios/hybrid, docs/torso-model.md).
@@ -87,7 +89,7 @@ struct MeshPart {
   std::string reference_source;
   bool report_pressure = false;
   double interior_fraction = 0;      // voxels whose six neighbours are the part's own
-  bool sliding_glued = false;        // organ too thin to slide at this size: shares nodes (MeshOptions)
+  bool sliding_glued = false;        // too thin to slide at this size: shares nodes with all it touches (MeshOptions)
   double modulus_factor = 1.0;       // section-equivalent factor on the moduli (PartSpec::section)
   // Cortical shells (PartSpec cortex): membrane shells on the part's outer voxel faces
   std::vector<std::array<int64_t, 4>> cortex_quads;  // node ids; normal outward (bone -> neighbour)

@@ -26,7 +26,7 @@ struct PartReport {
   int64_t bad_elements = 0;  // outside the seed's limits
   bool report_pressure = false;
   double interior_fraction = 0;  // MeshPart
-  bool sliding_glued = false;    // organ too thin to slide at this size: shares nodes (MeshOptions)
+  bool sliding_glued = false;    // too thin to slide at this size: shares nodes with all it touches (MeshOptions)
   // cortical shells (0: none); mass_kg above is the core's, the part's is mass_kg + cortex_mass_kg
   int64_t cortex_shells = 0;
   double cortex_mass_kg = 0, cortex_thickness_m = 0, cortex_dt_min_s = 0, modulus_factor = 1, cortex_modulus_factor = 1;
