@@ -4,22 +4,31 @@
 // spine by a 25.4 mm (one inch) stroke; the thorax stiffness is the force-deflection slope.
 //
 // Set-up (frame T of docs/torso-model.md: x anterior, y left, z superior, metres):
-//   * table: a fixed rigid box (analytic rigid body) under the back of the thorax, its face at
-//     the most posterior node of the trunk between z = 0.30 and 0.60 m, normal +x; Coulomb
+//   * table: two fixed rigid plates (analytic rigid bodies) under the back, normal +x, each with
+//     its face at the back's most posterior node over its band: thorax z = 0.22..0.70 m, pelvis
+//     z = -0.10..0.22 m (the seated torso's lumbar curve puts the buttocks 10 mm behind the
+//     thoracic back; a supine subject's pelvis tilts and both rest on the table); Coulomb
 //     friction mu = 0.5 so the body cannot slide on it (Cavanaugh's Unistrut/aluminium frame);
+//   * gravity preload: the subject lay supine, so its back was flattened on the table by its
+//     weight before the loader moved. Gravity g = 9.80665 m/s^2 along -x; the torso first
+//     settles for settle_s = 0.15 s under mass-proportional damping c = 60 /s (dynamic
+//     relaxation: each mode decays with e-folding time 2 / c at most, the body bouncing on its
+//     back is about critically damped), then the damping is removed and the hub pushes. Checked:
+//     the tables then carry the weight (support_over_weight) and the kinetic energy left is small;
 //   * indenter: the Kroell hub (fe::kroell_hub, 152 mm rigid disc; Cavanaugh's loader size is
 //     not given in the abstract quoted in /work/shared/data/am50_reference.md, and the hub is the
 //     smallest standard indenter the 20 mm mesh resolves), centred on the mid-sternum
-//     (y = 0, z = 0.455 m, the sternum's centre in models/am50_torso.yaml), its face placed at
-//     the most anterior node under it; prescribed velocity -V x (0.25 m/s) with a (1 - cos)
+//     (y = 0, z = 0.455 m, the sternum's centre in models/am50_torso.yaml), held 1 mm clear of
+//     the chest while it settles, then its face placed 0.1 mm in front of the most anterior node
+//     under it (and 5 mm round its rim); prescribed velocity -V x (0.25 m/s) with a (1 - cos)
 //     ramp over t_ramp (20 ms), translation only;
 //   * hub and table contact with the stiffness floor AnalyticBody::soft_scale = 0.1: the
 //     relaxed skin's own K A^2 / V springs are so soft that the hub sank into it (at 20 mm,
-//     1 m/s, half the hub's work was stored in its own springs), which is no chest deflection;
-//   * no gravity, no preload.
+//     1 m/s, half the hub's work was stored in its own springs), which is no chest deflection.
 // Measured: F = x-force of the nodes on the hub (N, > 0 when compressing), deflection
 // d = hub displacement since its first contact (m, > 0 in compression; the table is fixed, so
 // this is the anterior surface's approach to the support, as Cavanaugh's linear pots measured).
+// Displacements are measured from the settled state.
 // Also measured, as a check of that deflection: the displacement of the skin surface at the load
 // axis (the nodes within 20 mm of it and 4 mm of its front: Cavanaugh's linear pot) over d; well
 // below 1 means the hub has sunk into the skin (penalty contact) or loads elsewhere first; and
@@ -28,7 +37,7 @@
 // Stiffness: the secant F(25.4 mm) / 25.4 mm (Cavanaugh's "stiffness with a 25.4 mm stroke"; F
 // from a least-squares line over the last 2.5 mm, the contact force chattering by ~10 %)
 // and the least-squares slope of F(d) over 5..25.4 mm. Quasi-static check: the kinetic energy
-// of the model at 25.4 mm over the internal + hourglass + contact energy. Also kept: the
+// of the model at 25.4 mm over the hub's work (integral F dd). Also kept: the
 // hourglass share of the internal energy and the parts storing most (State::part_energy).
 // Limits: quasi-static means kinetic << internal energy here, not the test's 0.067 in/s rate;
 // the loaded tissues are elastic (no viscoelasticity), so the rate only enters through inertia.
@@ -61,10 +70,19 @@ struct Options {
   double hub_penalty_scale = 1.0;  // AnalyticBody::penalty_scale of the hub (still stability-capped)
   double soft_scale = 0.1;         // AnalyticBody::soft_scale of the hub and the table (0: off)
   double table_mu = 0.5;           // table friction
+  // Gravity preload (supine: gravity -x, towards the table). The body first settles on the
+  // table for settle_s under mass-proportional damping c (dynamic relaxation: every mode decays
+  // with e-folding time 2 / c at most, the lowest, the body bouncing on its back at ~4-6 Hz,
+  // about critically); then the damping is switched off and the hub pushes. gravity_mps2 = 0:
+  // no preload (the set-up before 2026-12-24, fourth session).
+  double gravity_mps2 = 9.80665;
+  double settle_s = 0.15;
+  double settle_damping_per_s = 60;
 };
 
 // Motion of one part at the stroke: reference volume, volume change sum V0 (J - 1) of its
-// hexahedra, and their volume-weighted mean x displacement (m; < 0 towards the back).
+// hexahedra since the reference (the preload's included), and their volume-weighted mean x
+// displacement since the push started (m; < 0 towards the back).
 struct PartMotion {
   std::string name;
   double V0_m3 = 0, dV_m3 = 0, mean_dx_m = 0;
@@ -77,19 +95,25 @@ struct Result {
   double slope_Npmm = 0;       // least-squares slope over 5 mm .. stroke, N/mm
   double force_at_stroke_N = 0;     // least-squares line through F(d) over the last 2.5 mm, at the stroke
   double force_at_stroke_raw_N = 0; // the force when the hub crossed the stroke
-  double ke_over_ie = 0;       // kinetic / (internal + hourglass + contact) at the stroke
+  double ke_over_work = 0;     // kinetic energy at the stroke / the hub's work
   double sternum_over_hub = 0; // sternum displacement / hub deflection at the stroke
   double surface_over_hub = 0; // skin surface displacement at the load axis / hub deflection at the stroke
   double spine_over_hub = 0;   // thoracic spine displacement at the load height (towards the table) / hub deflection
-  double hourglass_over_internal = 0;  // hourglass / internal energy at the stroke (all parts)
-  std::vector<std::pair<std::string, double>> top_parts;  // the 6 largest part internal energies at the stroke (J)
+  double hourglass_over_internal = 0;  // hourglass / internal energy stored by the push (all parts)
+  std::vector<std::pair<std::string, double>> top_parts;  // the 10 largest part internal energies stored by the push (J)
   std::vector<PartMotion> parts;  // every hexahedral part at the stroke
   occusim::fe::Energies energy;   // the model's energies at the stroke
-  double hub_contact_J = 0, table_contact_J = 0;  // their shares of energy.contact (the rest: the torso's own interfaces)
-  // Soundness of the contact at the stroke, as fractions of the external work: what the hub's own
+  double hub_contact_J = 0, table_contact_J = 0;  // their shares of energy.contact since the push started (the rest: the torso's own interfaces)
+  // Soundness of the contact at the stroke, as fractions of the hub's work: what the hub's own
   // penalty springs hold (the hub sinking into the skin instead of loading the chest), and the
   // torso interfaces' contact energy (< 0: they put energy into the model).
   double hub_share = 0, interfaces_share = 0;
+  // Settling under gravity (gravity_mps2 > 0): the tables' support force over the weight, mean of
+  // its last 10 ms (1 when settled; the contact force rings by a few %), the kinetic energy left
+  // (J) and the spine's settlement towards the table (m) at its end.
+  double support_over_weight = 0, settle_kinetic_J = 0, settle_spine_m = 0;
+  double hub_work_J = 0;       // work of the hub on the torso, integral F dd, up to the stroke
+  int64_t settle_cycles = 0;
   double dt_s = 0;             // first stable step
   int64_t cycles = 0;
   double wall_s = 0;
@@ -120,15 +144,23 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
   const int sternum = m.find_part("sternum");
   // the parts whose exterior faces touch the table and the hub
   const std::vector<int> outer = {skin, flesh};
-  double x_back = 1e9, x_front = -1e9;
   const double r_hub = 0.5 * o.hub_diameter_m;
   // reference distance of node n from the load axis (y = 0, z = z_load), m
   auto off_axis = [&](int32_t n) { return std::hypot(m.X[size_t(3 * n + 1)], m.X[size_t(3 * n + 2)] - o.z_load_m); };
-  for (int32_t n = 0; n < m.num_nodes(); ++n) {
-    const double x = m.X[size_t(3 * n)], z = m.X[size_t(3 * n + 2)];
-    if (z > 0.30 && z < 0.60) x_back = std::min(x_back, x);
-    if (off_axis(n) < r_hub) x_front = std::max(x_front, x);
-  }
+  // the most anterior node under the hub (and 5 mm around it: its rim) at positions x
+  auto front_under_hub = [&](const std::vector<double>& x) {
+    double x_front = -1e9;
+    for (int32_t n = 0; n < m.num_nodes(); ++n)
+      if (std::hypot(x[size_t(3 * n + 1)], x[size_t(3 * n + 2)] - o.z_load_m) < r_hub + 0.005) x_front = std::max(x_front, x[size_t(3 * n)]);
+    return x_front;
+  };
+  // the most posterior node with z_lo < z < z_hi
+  auto back_in_band = [&](double z_lo, double z_hi) {
+    double x_back = 1e9;
+    for (int32_t n = 0; n < m.num_nodes(); ++n)
+      if (m.X[size_t(3 * n + 2)] > z_lo && m.X[size_t(3 * n + 2)] < z_hi) x_back = std::min(x_back, m.X[size_t(3 * n)]);
+    return x_back;
+  };
   // nodes of a part within 40 mm of the load height (the hub's footprint)
   auto nodes_at_load_height = [&](int part) {
     std::vector<int32_t> out;
@@ -156,12 +188,28 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
     for (int32_t n = 0; n < m.num_nodes(); ++n)
       if (off_axis(n) < 0.02 && m.X[size_t(3 * n)] > x_axis - 0.004) pot_nodes.push_back(n);
   }
-  fe::AnalyticBody table = fe::flat_plate("table", {x_back, 0.0, 0.45}, {1, 0, 0}, {0, 0, 1}, 0.2, 0.25, 0.02, 0.0);
-  table.fixed = true;
-  table.contact_parts = outer;
-  table.mu_static = table.mu_dynamic = o.table_mu;
-  table.soft_scale = o.soft_scale;
-  fe::AnalyticBody hub = fe::kroell_hub("hub", {x_front + 1e-4, 0.0, o.z_load_m}, {-1, 0, 0}, 0.0, 0.0);
+  // The table in two plates, each with its face at the back's most posterior node over its band:
+  // thorax z = 0.22..0.70 m, pelvis z = -0.10..0.22 m (the seated torso's lumbar curve sets the
+  // buttocks 10 mm behind the thoracic back; supine, the pelvis tilts and both rest on the table).
+  const std::array<std::array<double, 2>, 2> bands{{{0.22, 0.70}, {-0.10, 0.22}}};
+  const size_t it = m.analytic_bodies.size();  // the first table plate
+  for (size_t b = 0; b < bands.size(); ++b) {
+    const double zc = 0.5 * (bands[b][0] + bands[b][1]), half = 0.5 * (bands[b][1] - bands[b][0]);
+    fe::AnalyticBody table = fe::flat_plate(b == 0 ? "table_thorax" : "table_pelvis", {back_in_band(bands[b][0], bands[b][1]), 0.0, zc},
+                                            {1, 0, 0}, {0, 0, 1}, half, 0.25, 0.02, 0.0);
+    table.fixed = true;
+    table.contact_parts = outer;
+    table.mu_static = table.mu_dynamic = o.table_mu;
+    table.soft_scale = o.soft_scale;
+    m.analytic_bodies.push_back(table);
+  }
+  const size_t ih = m.analytic_bodies.size();  // the hub
+  const bool preload = o.gravity_mps2 > 0;
+  const double t_push = preload ? o.settle_s : 0.0;  // the hub starts its ramp
+  // the hub starts 1 mm (preload: clear of the settling body; re-placed before the push) or
+  // 0.1 mm in front of the chest
+  const double x_face0 = front_under_hub(m.X) + (preload ? 1e-3 : 1e-4);  // the hub's face
+  fe::AnalyticBody hub = fe::kroell_hub("hub", {x_face0, 0.0, o.z_load_m}, {-1, 0, 0}, 0.0, 0.0);
   hub.shape.radius_m = r_hub;  // the Kroell hub unless a study sets another diameter
   hub.penalty_scale = o.hub_penalty_scale;
   hub.soft_scale = o.soft_scale;
@@ -170,10 +218,14 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
   hub.fix_rotation = true;
   {
     std::vector<double> tv, vv;
+    if (preload) {  // held during the settling
+      tv.push_back(0.0);
+      vv.push_back(0.0);
+    }
     for (int i = 0; i <= 40; ++i) {
-      const double t = o.ramp_s * i / 40;
-      tv.push_back(t);
-      vv.push_back(-o.speed_mps * 0.5 * (1 - std::cos(M_PI * t / o.ramp_s)));
+      const double tau = o.ramp_s * i / 40;  // time into the ramp
+      tv.push_back(t_push + tau);
+      vv.push_back(-o.speed_mps * 0.5 * (1 - std::cos(M_PI * tau / o.ramp_s)));
     }
     tv.push_back(10.0);
     vv.push_back(-o.speed_mps);
@@ -182,11 +234,9 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
     hub.velocity.push_back({2, fe::Table1D("0", {0, 10}, {0, 0}), 1.0});
   }
   hub.contact_parts = outer;
-  const size_t it = m.analytic_bodies.size();  // the table
-  m.analytic_bodies.push_back(table);
   m.analytic_bodies.push_back(hub);
   fe::build_analytic_bodies(m);
-  const size_t ih = it + 1;  // the hub
+  m.gravity_mps2 = {-o.gravity_mps2, 0.0, 0.0};
   m.controls.end_time_s = 10.0;
   m.controls.mass_scaling_dt_s = o.mass_scaling_dt_s;
 
@@ -195,20 +245,55 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
   fe::Solver solver(m, o.threads);
   fe::State s = solver.initial_state();
   r.dt_s = s.dt;
+  // the positions the push starts from (the settled ones with the preload)
+  std::vector<double> x_base = m.X;
+  // mean x-displacement (towards -x, the table) of a node list since the push started
+  auto mean_shift = [&](const std::vector<int32_t>& nodes, const fe::State& st) {
+    double sum = 0;
+    for (int32_t n : nodes) sum += x_base[size_t(3 * n)] - st.x[size_t(3 * n)];
+    return nodes.empty() ? 0.0 : sum / double(nodes.size());
+  };
+  auto support_N = [&](const fe::State& st) { return st.analytic[it].force_N[0] + st.analytic[it + 1].force_N[0]; };
+  if (preload) {  // settle on the table: dynamic relaxation (mass-proportional damping)
+    double weight_N = 0;
+    for (double mn : m.mass) weight_N += mn * o.gravity_mps2;
+    double support_Ns = 0, support_s = 0;  // the support's impulse and time over the last 10 ms
+    while (s.t < o.settle_s) {
+      const double t_before = s.t;
+      solver.step(s);
+      ++r.settle_cycles;
+      if (s.t > o.settle_s - 0.010) {
+        support_Ns += support_N(s) * (s.t - t_before);
+        support_s += s.t - t_before;
+      }
+      const double keep = std::exp(-o.settle_damping_per_s * (s.t - t_before));
+      for (double& vk : s.v) vk *= keep;
+      for (double& wk : s.w) wk *= keep;
+      if (o.verbose_every > 0 && r.settle_cycles % o.verbose_every == 0)
+        std::printf("  settling: cycle %lld t %.2f ms KE %.3g J support/weight %.3f spine %.2f mm\n", (long long)r.settle_cycles,
+                    1e3 * s.t, s.energy.kinetic, support_N(s) / weight_N, 1e3 * mean_shift(sp_nodes, s));
+    }
+    r.support_over_weight = support_Ns / std::max(support_s, 1e-12) / weight_N;
+    r.settle_kinetic_J = s.energy.kinetic;
+    r.settle_spine_m = mean_shift(sp_nodes, s);
+    x_base = s.x;
+    s.analytic[ih].x_c[0] += front_under_hub(s.x) + 1e-4 - x_face0;  // its face 0.1 mm in front of the settled chest
+  }
+  const fe::Energies E_push = s.energy;  // at the start of the push
+  const std::vector<fe::PartEnergy> parts_push = s.part_energy;
+  const double hub_c0_J = s.analytic[ih].contact_energy_J, table_c0_J = s.analytic[it].contact_energy_J + s.analytic[it + 1].contact_energy_J;
   const double x_hub0 = s.analytic[ih].x_c[0];
   double x_contact = 0;
   bool touched = false;
   double d_prev = 0, F_prev = 0;
-  // mean x-displacement (towards -x, the table) of a node list since t = 0
-  auto mean_shift = [&](const std::vector<int32_t>& nodes, const fe::State& st) {
-    double sum = 0;
-    for (int32_t n : nodes) sum += m.X[size_t(3 * n)] - st.x[size_t(3 * n)];
-    return nodes.empty() ? 0.0 : sum / double(nodes.size());
-  };
+  double x_last = x_hub0, F_last = 0;  // the previous cycle's hub position and force (for the hub's work)
   solver.run(s, [&](const fe::Model&, const fe::State& st) {
     ++r.cycles;
     const double F = -st.analytic[ih].force_N[0];
     const double xh = st.analytic[ih].x_c[0];
+    r.hub_work_J += 0.5 * (F + F_last) * (x_last - xh);
+    x_last = xh;
+    F_last = F;
     if (o.verbose_every > 0 && r.cycles % o.verbose_every == 0)
       std::printf("  cycle %lld t %.2f ms dt %.2f us hub %.2f mm F %.1f N KE %.3g IE %.3g\n", (long long)r.cycles, 1e3 * st.t,
                   1e6 * st.dt, 1e3 * (x_hub0 - xh), F, st.energy.kinetic, st.energy.internal);
@@ -223,19 +308,20 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
       const double w = (o.stroke_m - d_prev) / std::max(d - d_prev, 1e-12);
       r.force_at_stroke_N = F_prev + w * (F - F_prev);
       const auto& E = st.energy;
-      r.ke_over_ie = E.kinetic / std::max(E.internal + E.hourglass + E.contact, 1e-12);
+      r.ke_over_work = E.kinetic / std::max(r.hub_work_J, 1e-12);
       r.sternum_over_hub = mean_shift(st_nodes, st) / d;
       r.surface_over_hub = mean_shift(pot_nodes, st) / d;
       r.spine_over_hub = mean_shift(sp_nodes, st) / d;
-      r.hourglass_over_internal = E.hourglass / std::max(E.internal, 1e-12);
-      for (size_t p = 0; p < st.part_energy.size(); ++p) r.top_parts.push_back({m.parts[p].name, st.part_energy[p].internal_J});
+      r.hourglass_over_internal = (E.hourglass - E_push.hourglass) / std::max(E.internal - E_push.internal, 1e-12);
+      for (size_t p = 0; p < st.part_energy.size(); ++p)
+        r.top_parts.push_back({m.parts[p].name, st.part_energy[p].internal_J - parts_push[p].internal_J});
       std::sort(r.top_parts.begin(), r.top_parts.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-      if (r.top_parts.size() > 6) r.top_parts.resize(6);
+      if (r.top_parts.size() > 10) r.top_parts.resize(10);
       r.energy = E;
-      r.hub_contact_J = st.analytic[ih].contact_energy_J;
-      r.table_contact_J = st.analytic[it].contact_energy_J;
-      r.hub_share = r.hub_contact_J / std::max(E.external, 1e-12);
-      r.interfaces_share = (E.contact - r.hub_contact_J - r.table_contact_J) / std::max(E.external, 1e-12);
+      r.hub_contact_J = st.analytic[ih].contact_energy_J - hub_c0_J;
+      r.table_contact_J = st.analytic[it].contact_energy_J + st.analytic[it + 1].contact_energy_J - table_c0_J;
+      r.hub_share = r.hub_contact_J / std::max(r.hub_work_J, 1e-12);
+      r.interfaces_share = (E.contact - E_push.contact - r.hub_contact_J - r.table_contact_J) / std::max(r.hub_work_J, 1e-12);
       for (const fe::Part& p : m.parts) {
         if (p.num_elements <= 0) continue;
         PartMotion pm;
@@ -249,7 +335,7 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
           double ux = 0;
           for (int a = 0; a < 8; ++a) {
             const int32_t n = m.conn[size_t(8 * e + a)];
-            ux += st.x[size_t(3 * n)] - m.X[size_t(3 * n)];
+            ux += st.x[size_t(3 * n)] - x_base[size_t(3 * n)];
           }
           pm.V0_m3 += V0;
           pm.dV_m3 += V0 * (J - 1);

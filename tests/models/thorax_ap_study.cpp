@@ -3,7 +3,8 @@
 // docs/torso-model.md. Not a test (no assertion): it prints the result, the energies, every
 // part's internal energy, volume change and mean x motion at the 25.4 mm stroke, and the
 // force-deflection curve every 2.5 mm.
-// Units at this boundary: --size in mm, --speed in m/s, --hub-diameter in m, moduli in Pa.
+// Units at this boundary: --size in mm, --speed in m/s, --hub-diameter in m, moduli in Pa,
+// --gravity in m/s^2 (0: no preload), --settle in s, --settle-damping in 1/s.
 // Example: build/tests/models/thorax_ap_study --size 10 --speed 1 --hub-diameter 0.05
 //          --material heart.poisson=0.45 --material lung.bulk=1e4 --threads 2
 #include <CLI/CLI.hpp>
@@ -63,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--soft-scale", o.soft_scale, "contact floor of the hub and the table (AnalyticBody::soft_scale, 0..0.5)")
       ->capture_default_str();
   app.add_option("--mass-scaling-dt", o.mass_scaling_dt_s, "mass scaling target, s (0: off)")->capture_default_str();
+  app.add_option("--gravity", o.gravity_mps2, "gravity preload towards the table, m/s^2 (0: none)")->capture_default_str();
+  app.add_option("--settle", o.settle_s, "settling time before the push, s")->capture_default_str();
+  app.add_option("--settle-damping", o.settle_damping_per_s, "mass-proportional damping while settling, 1/s")->capture_default_str();
   app.add_option("--threads", o.threads, "threads")->capture_default_str();
   app.add_option("--verbose-every", o.verbose_every, "print every N cycles (0: off)");
   CLI11_PARSE(app, argc, argv);
@@ -78,17 +82,22 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "thorax_ap_study: the hub did not reach the 25.4 mm stroke\n");
       return 1;
     }
-    std::printf("size %.0f mm, %.3g m/s, hub %.0f mm: F(25.4 mm) %.1f N (crossing sample %.1f N), secant %.2f N/mm, LSQ slope %.2f N/mm, KE/E %.3f, "
+    std::printf("size %.0f mm, %.3g m/s, hub %.0f mm: F(25.4 mm) %.1f N (crossing sample %.1f N), secant %.2f N/mm, LSQ slope %.2f N/mm, KE/work %.3f, "
                 "sternum/hub %.2f, surface/hub %.2f, spine/hub %.2f (F over the hub's travel less the spine's: %.2f N/mm), hourglass/internal %.3f, dt %.2f us, %lld cycles, %.0f s\n",
-                size_mm, o.speed_mps, 1e3 * o.hub_diameter_m, r.force_at_stroke_N, r.force_at_stroke_raw_N, r.secant_Npmm, r.slope_Npmm, r.ke_over_ie,
+                size_mm, o.speed_mps, 1e3 * o.hub_diameter_m, r.force_at_stroke_N, r.force_at_stroke_raw_N, r.secant_Npmm, r.slope_Npmm, r.ke_over_work,
                 r.sternum_over_hub, r.surface_over_hub, r.spine_over_hub, r.secant_Npmm / std::max(1 - r.spine_over_hub, 1e-9), r.hourglass_over_internal, 1e6 * r.dt_s,
                 static_cast<long long>(r.cycles), r.wall_s);
+    if (o.gravity_mps2 > 0)
+      std::printf("settled under %.3g m/s^2 for %.3g s (c = %.3g /s, %lld cycles): support / weight %.4f, kinetic energy %.3g J, spine %.2f mm towards the table; hub work %.3f J\n",
+                  o.gravity_mps2, o.settle_s, o.settle_damping_per_s, static_cast<long long>(r.settle_cycles), r.support_over_weight, r.settle_kinetic_J,
+                  1e3 * r.settle_spine_m, r.hub_work_J);
     const fe::Energies& E = r.energy;
     std::printf("energies (J): internal %.3f hourglass %.3f contact %.3f (hub %.3f, table %.3f, torso interfaces %.3f) kinetic %.3f "
                 "external %.3f bulk viscosity %.3f; added mass %.3f kg\n",
                 E.internal, E.hourglass, E.contact, r.hub_contact_J, r.table_contact_J, E.contact - r.hub_contact_J - r.table_contact_J,
                 E.kinetic, E.external, E.bulk_viscous, E.added_mass_kg);
-    std::printf("largest part internal energies (J):");
+    std::printf("since the push: hub springs / hub work %.4f, torso interfaces / hub work %.4f\n", r.hub_share, r.interfaces_share);
+    std::printf("largest part internal energies stored by the push (J):");
     for (const auto& [name, e] : r.top_parts) std::printf(" %s %.3f", name.c_str(), e);
     std::printf("\n%-28s %10s %10s %8s %10s %10s %10s %8s\n", "part", "V0 cm3", "dV cm3", "dV/V0", "mean dx mm", "hg J", "KE J", "vmax m/s");
     for (const auto& p : r.parts)
