@@ -18,7 +18,7 @@
 // positive); stiffness k = F(25.4 mm) / 25.4 mm (secant, Cavanaugh's "stiffness with a 25.4 mm
 // stroke"); displacements from the settled state.
 // Asserted (ThoraxStiffness.DISABLED_TenMillimetre, the default 10 mm model; ~45 500 settling and
-// ~34 000 loading cycles, ~27 min on two threads (the same result on any thread count), so not
+// ~34 000 loading cycles, ~22 min on two threads (the same result on any thread count), so not
 // in CI; run with --gtest_also_run_disabled_tests): the body has settled (the tables carry its
 // weight within 2 % over the settling's last 10 ms, and the kinetic energy left is below 1 % of
 // the hub's work); 6 <= k <= 10 N/mm; the push is quasi-static (kinetic energy at 25.4 mm below
