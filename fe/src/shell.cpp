@@ -83,6 +83,14 @@ inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] 
 int part_ips(const Part& p) { return p.shell_membrane ? 1 : p.shell_nip; }
 }  // namespace
 
+double shell_quad_area_m2(const double X[4][3], double* n) {
+  double d31[3], d42[3], nn[3];
+  for (int i = 0; i < 3; ++i) { d31[i] = X[2][i] - X[0][i]; d42[i] = X[3][i] - X[1][i]; }
+  cross(d31, d42, nn);
+  if (n) for (int i = 0; i < 3; ++i) n[i] = nn[i];
+  return 0.5 * std::sqrt(dot(nn, nn));
+}
+
 void ModelBuilder::build_shells() {
   Model& m = m_;
   for (auto& p : m.parts) {
@@ -168,10 +176,8 @@ void ModelBuilder::build_shells() {
       for (int i = 0; i < 3; ++i) X[a][i] = m.X[size_t(idx[r * 4 + size_t(a)]) * 3 + size_t(i)];
     }
     // Area and convexity: every corner turns the same way about the normal of the diagonals.
-    double d31[3], d42[3], n[3];
-    for (int i = 0; i < 3; ++i) { d31[i] = X[2][i] - X[0][i]; d42[i] = X[3][i] - X[1][i]; }
-    cross(d31, d42, n);
-    const double A = 0.5 * std::sqrt(dot(n, n));
+    double n[3];
+    const double A = shell_quad_area_m2(X, n);
     double lmax = 0;
     bool convex = A > 0 && std::isfinite(A);
     for (int a = 0; a < 4 && convex; ++a) {
@@ -264,7 +270,6 @@ bool plane_stress_return(const Material& mat, double* q, double* eps_p) {
   return true;
 }
 
-// One shell: forces into in.f / in.moment, stresses into in.stress_next / in.hg_next.
 // Belytschko-Leviathan (1994) projection P onto the complement of the element's rigid rotations,
 // applied to a membrane shell's nodal velocities before the rates and to its nodal forces after
 // (f = P f_local: the internal power f . v equals the stress power, so the energy stays
@@ -273,36 +278,49 @@ bool plane_stress_return(const Material& mat, double* q, double* eps_p) {
 // quad's projected plane would turn into spurious strain rate; on forces, the net moment that
 // in-plane forces at nodes off the mean plane carry (sum F and the power in any rigid motion are
 // then zero: the shell conserves angular momentum). A flat quad is unchanged.
-void rigid_rotation_projection(const double X[4][3], const double xc[3], double F[4][3]) {
-  double M[3] = {0, 0, 0}, J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, r[4][3];
-  for (int a = 0; a < 4; ++a) {
-    for (int i = 0; i < 3; ++i) r[a][i] = X[a][i] - xc[i];
-    double m[3];
-    cross(r[a], F[a], m);
-    const double rr = dot(r[a], r[a]);
-    for (int i = 0; i < 3; ++i) {
-      M[i] += m[i];
-      for (int j = 0; j < 3; ++j) J[i][j] += (i == j ? rr : 0.0) - r[a][i] * r[a][j];
-    }
-  }
-  const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                     J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-  if (!(det > 0)) return;
+// The geometry (r_a and J^-1) depends only on the element's nodes, so it is built once per
+// element and applied to both fields.
+struct RigidRotationProjector {
+  double r[4][3];
   double inv[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      const int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
-      inv[i][j] = (J[i1][j1] * J[i2][j2] - J[i1][j2] * J[i2][j1]) / det;
+  bool ok = false;  // built, with J invertible (any non-degenerate quad)
+  void build(const double X[4][3], const double xc[3]) {
+    double J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int a = 0; a < 4; ++a) {
+      for (int i = 0; i < 3; ++i) r[a][i] = X[a][i] - xc[i];
+      const double rr = dot(r[a], r[a]);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) J[i][j] += (i == j ? rr : 0.0) - r[a][i] * r[a][j];
     }
-  double c[3];
-  for (int i = 0; i < 3; ++i) c[i] = inv[i][0] * M[0] + inv[i][1] * M[1] + inv[i][2] * M[2];
-  for (int a = 0; a < 4; ++a) {
-    double d[3];
-    cross(c, r[a], d);
-    for (int i = 0; i < 3; ++i) F[a][i] -= d[i];
+    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    ok = det > 0;
+    if (!ok) return;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+        inv[i][j] = (J[i1][j1] * J[i2][j2] - J[i1][j2] * J[i2][j1]) / det;
+      }
   }
-}
+  void apply(double F[4][3]) const {
+    if (!ok) return;
+    double M[3] = {0, 0, 0};
+    for (int a = 0; a < 4; ++a) {
+      double m[3];
+      cross(r[a], F[a], m);
+      for (int i = 0; i < 3; ++i) M[i] += m[i];
+    }
+    double c[3];
+    for (int i = 0; i < 3; ++i) c[i] = inv[i][0] * M[0] + inv[i][1] * M[1] + inv[i][2] * M[2];
+    for (int a = 0; a < 4; ++a) {
+      double d[3];
+      cross(c, r[a], d);
+      for (int i = 0; i < 3; ++i) F[a][i] -= d[i];
+    }
+  }
+};
 
+// One shell: forces into in.f / in.moment, stresses into in.stress_next / in.hg_next.
 // Specialised on the membrane option and on plasticity (no per-element branches on them).
 template <bool membrane, bool plastic>
 void shell_element(const Model& m, const Part& p, const Material& mat, const double* zeta, const double* wt, int nip,
@@ -344,10 +362,12 @@ void shell_element(const Model& m, const Part& p, const Material& mat, const dou
   const double B2[4] = {(xh[3] - xh[1]) * i2A, (xh[0] - xh[2]) * i2A, (xh[1] - xh[3]) * i2A, (xh[2] - xh[0]) * i2A};
   // Local velocities and angular velocities.
   double vh[4][3], th[4][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  RigidRotationProjector projector;  // membrane shells only
+  if (membrane) projector.build(X, xc);
   double V[4][3];
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i) V[a][i] = in.v[size_t(cn[a]) * 3 + size_t(i)];
-  if (membrane) rigid_rotation_projection(X, xc, V);  // the same projection as the forces (below)
+  if (membrane) projector.apply(V);  // the same projection as the forces (below)
   for (int a = 0; a < 4; ++a) {
     const double* va = V[a];
     vh[a][0] = dot(va, e1); vh[a][1] = dot(va, e2); vh[a][2] = dot(va, e3);
@@ -434,7 +454,7 @@ void shell_element(const Model& m, const Part& p, const Material& mat, const dou
     const double fz = A * (B1[a] * Qx + B2[a] * Qy) + gam[a] * hn[2];
     for (int i = 0; i < 3; ++i) F[a][i] = fx * e1[i] + fy * e2[i] + fz * e3[i];
   }
-  if (membrane) rigid_rotation_projection(X, xc, F);
+  if (membrane) projector.apply(F);
   for (int a = 0; a < 4; ++a) {
     double* f = in.f + size_t(cn[a]) * 3;
     for (int i = 0; i < 3; ++i) f[i] -= F[a][i];

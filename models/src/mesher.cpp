@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "occusim/fe/error.hpp"
+#include "occusim/fe/shell.hpp"
 
 namespace occusim::models {
 
@@ -526,13 +527,13 @@ TorsoModel mesh_label_volume(const LabelVolume& vol, const Anatomy& an, const st
     for (const auto& f : sl.faces) {
       const std::array<int64_t, 4> quad = voxel_face_quad(f.i, f.j, f.k, f.axis, f.dir);
       mm.quads.push_back(quad);
-      // area of the smoothed quad as the shell computes it, 1/2 |d31 x d42|
-      const auto x1 = node_pos(quad[0]), x2 = node_pos(quad[1]), x3 = node_pos(quad[2]), x4 = node_pos(quad[3]);
-      const double d31[3] = {x3[0] - x1[0], x3[1] - x1[1], x3[2] - x1[2]};
-      const double d42[3] = {x4[0] - x2[0], x4[1] - x2[1], x4[2] - x2[2]};
-      mm.area_m2 += 0.5 * std::sqrt(std::pow(d31[1] * d42[2] - d31[2] * d42[1], 2) +
-                                    std::pow(d31[2] * d42[0] - d31[0] * d42[2], 2) +
-                                    std::pow(d31[0] * d42[1] - d31[1] * d42[0], 2));
+      // area of the smoothed quad as the shell computes it
+      double X[4][3];
+      for (int q = 0; q < 4; ++q) {
+        const auto xq = node_pos(quad[size_t(q)]);
+        for (int i = 0; i < 3; ++i) X[q][i] = xq[size_t(i)];
+      }
+      mm.area_m2 += fe::shell_quad_area_m2(X);
     }
     const double sv = sl.label < sampled.size() ? sampled[sl.label] : 0.0;
     const double dscale = sv > 0 && mm.area_m2 > 0 ? sv / (mm.area_m2 * mm.thickness_m) : 1.0;

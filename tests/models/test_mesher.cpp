@@ -15,12 +15,18 @@ using namespace occusim::models;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// Anatomy with two organs (a, b), two tissues (t, u) and a membrane between a and b.
-Anatomy make_anatomy() {
+// Writes an anatomy file `name` into the tests' temporary folder; returns its path.
+std::string write_anatomy(const std::string& name, const std::string& text) {
   const auto dir = std::filesystem::temp_directory_path() / "occusim_test_mesher";
   std::filesystem::create_directories(dir);
-  const auto p = (dir / "parts.yaml").string();
-  std::ofstream(p) << R"(target_mass_kg: 1.0
+  const auto p = (dir / name).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+// Anatomy with two organs (a, b), two tissues (t, u) and a membrane between a and b.
+Anatomy make_anatomy() {
+  const auto p = write_anatomy("parts.yaml", R"(target_mass_kg: 1.0
 materials:
   soft: {model: linear_elastic, density: 1000, youngs: 1.0e5, poisson: 0.45}
   organ: {model: table_hyperelastic, density: 1050, poisson: 0.4995, strain: [0, 0.1, 0.2], stress_kPa: [0, 5, 12]}
@@ -39,7 +45,7 @@ parts:
   - {name: a, kind: organ, material: organ, threshold: organ, priority: 10, shapes: [box: {centre: [6, 0, 0], radii: [1, 1, 1]}]}
   - {name: b, kind: organ, material: organ, threshold: organ, priority: 10, shapes: [box: {centre: [9, 0, 0], radii: [1, 1, 1]}]}
   - {name: c, kind: organ, material: organ, threshold: organ, priority: 10, shapes: [box: {centre: [12, 0, 0], radii: [1, 1, 1]}]}
-)";
+)");
   return read_anatomy(p);
 }
 
@@ -189,10 +195,7 @@ TEST(Mesher, BadInputIsAnError) {
 // normals; masses split by the cortical volume fraction; moduli / alpha^2 (core) and alpha^1.5
 // (cortex) with alpha = mesh volume / sampled volume.
 TEST(Mesher, CortexShellsShareTheCoreNodesAndSplitTheMass) {
-  const auto dir = std::filesystem::temp_directory_path() / "occusim_test_mesher";
-  std::filesystem::create_directories(dir);
-  const auto p = (dir / "cortex.yaml").string();
-  std::ofstream(p) << R"(target_mass_kg: 1.0
+  const auto p = write_anatomy("cortex.yaml", R"(target_mass_kg: 1.0
 materials:
   soft: {model: linear_elastic, density: 1000, youngs: 1.0e5, poisson: 0.45}
   core: {model: elastic_plastic, density: 1000, youngs: 4.0e7, poisson: 0.45, yield: 1.8e6}
@@ -204,7 +207,7 @@ parts:
   - {name: bone, kind: bone, material: core, threshold: none, priority: 20, section: bending,
      cortex: {material: shell, thickness_m: 0.001, volume_fraction: 0.25, source: test},
      shapes: [box: {centre: [3, 0, 0], radii: [1, 1, 1]}]}
-)";
+)");
   const Anatomy an = read_anatomy(p);
   MeshOptions o;
   o.smooth = false;
@@ -257,18 +260,14 @@ parts:
 // drained Poisson ratio gets both; the impact model keeps youngs and poisson. A drained ratio
 // outside [0, 0.5) is an error naming the file and line.
 TEST(Mesher, QuasiStaticVariantUsesTheRelaxedModulusAndTheDrainedPoissonRatio) {
-  const auto dir = std::filesystem::temp_directory_path() / "occusim_test_mesher";
-  std::filesystem::create_directories(dir);
   auto anatomy = [&](const std::string& drained) {
-    const auto p = (dir / "drained.yaml").string();
-    std::ofstream(p) << "target_mass_kg: 1.0\nmaterials:\n"
+    return write_anatomy("drained.yaml", "target_mass_kg: 1.0\nmaterials:\n"
                         "  soft: {model: linear_elastic, density: 1000, youngs: 1.0e5, poisson: 0.45,\n"
                         "         quasi_static_youngs: 2.0e4, quasi_static_poisson: " + drained + ", quasi_static_source: test}\n"
                         "  core: {model: linear_elastic, density: 1000, youngs: 4.0e7, poisson: 0.45}\n"
                         "thresholds:\n  none: {index: none}\nparts:\n"
                         "  - {name: t, kind: tissue, material: soft, threshold: none, priority: 10, shapes: [box: {centre: [0, 0, 0], radii: [1, 1, 1]}]}\n"
-                        "  - {name: bone, kind: bone, material: core, threshold: none, priority: 20, shapes: [box: {centre: [3, 0, 0], radii: [1, 1, 1]}]}\n";
-    return p;
+                        "  - {name: bone, kind: bone, material: core, threshold: none, priority: 20, shapes: [box: {centre: [3, 0, 0], radii: [1, 1, 1]}]}\n");
   };
   const Anatomy an = read_anatomy(anatomy("0.2"));
   const LabelVolume v = two_voxels("bone", "t");
@@ -311,18 +310,14 @@ TEST(Mesher, QuasiStaticVariantUsesTheRelaxedModulusAndTheDrainedPoissonRatio) {
 // density (density scaled by sampled volume / (area x thickness)). `shell:` without
 // outer_layer is an error naming the file and line.
 TEST(Mesher, MembraneLayerIsShellsOnTheContainersLateralFaces) {
-  const auto dir = std::filesystem::temp_directory_path() / "occusim_test_mesher";
-  std::filesystem::create_directories(dir);
   auto anatomy = [&](const std::string& outer) {
-    const auto p = (dir / "layer.yaml").string();
-    std::ofstream(p) << "target_mass_kg: 1.0\nmaterials:\n"
+    return write_anatomy("layer.yaml", "target_mass_kg: 1.0\nmaterials:\n"
                         "  soft: {model: linear_elastic, density: 1000, youngs: 1.0e5, poisson: 0.45}\n"
                         "  skin: {model: linear_elastic, density: 900, youngs: 3.0e6, poisson: 0.45}\n"
                         "thresholds:\n  none: {index: none}\nparts:\n"
                         "  - {name: flesh, kind: tissue, material: soft, threshold: none, priority: 10, shapes: [box: {centre: [0, 0, 0], radii: [1, 1, 1]}]}\n"
                         "  - {name: skin, kind: tissue, material: skin, threshold: none, inside: flesh, priority: 20," +
-                            outer + "\n     shell: {thickness_m: 0.002}, shapes: [box: {centre: [0, 0, 0], radii: [1, 1, 1]}]}\n";
-    return p;
+                            outer + "\n     shell: {thickness_m: 0.002}, shapes: [box: {centre: [0, 0, 0], radii: [1, 1, 1]}]}\n");
   };
   const Anatomy an = read_anatomy(anatomy(" outer_layer: true,"));
   LabelVolume v;

@@ -54,6 +54,11 @@
 
 namespace occusim::fe {
 
+// Reference mid-surface area of a 4-node shell at nodes X (m), 1/2 |(x3 - x1) x (x4 - x2)| (m^2):
+// the area Model::shell_area0 holds and the shell's mass rho t A uses. n (if given) receives
+// (x3 - x1) x (x4 - x2), the diagonals' normal times twice the area.
+double shell_quad_area_m2(const double X[4][3], double* n = nullptr);
+
 // Through-thickness rule on [-1, 1]: nip points and weights (summing to 2). Gauss-Legendre for
 // nip = 1..10, Gauss-Lobatto (end points included) for nip = 2..10. Throws InputError otherwise.
 void shell_thickness_rule(int nip, bool lobatto, double* zeta, double* weight);
