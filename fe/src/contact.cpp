@@ -11,6 +11,7 @@
 
 #include "occusim/fe/error.hpp"
 #include "occusim/fe/model.hpp"
+#include "soft_floor.hpp"
 
 namespace occusim::fe {
 
@@ -506,13 +507,14 @@ void search_pass(const Model& m, const ContactInterface& ci, const ContactSurfac
     for (int a = 0; a < 4; ++a) k_seg += Nk[a] * master.node_stiffness[size_t(loc_k[size_t(a)])];
     double k = std::min(k_seg, slave.node_stiffness_cap[si]);
     if (ci.soft_scale > 0 && dt > 0) {
-      // floor on every node the spring touches: soft_scale (m / dt^2 - 8 cap) = soft_scale m (1 - (dt / dt_e)^2)
-      // / dt^2, the share of the node's stability margin left by its elements (cap = 0.125 m / dt_e^2)
+      // floor on every node the spring touches: soft_scale times the smallest stability margin
+      // their elements leave (soft_floor.hpp)
       const double idt2 = 1.0 / (dt * dt);
-      double floor = m.mass[size_t(s)] * idt2 - 8 * slave.node_stiffness_cap[si];
+      double floor = detail::soft_floor_margin(m.mass[size_t(s)], idt2, slave.node_stiffness_cap[si]);
       const auto& loc = master.face_local[size_t(best)];
       for (int a = 0; a < 4; ++a)
-        floor = std::min(floor, m.mass[size_t(face[size_t(a)])] * idt2 - 8 * master.node_stiffness_cap[size_t(loc[size_t(a)])]);
+        floor = std::min(floor, detail::soft_floor_margin(m.mass[size_t(face[size_t(a)])], idt2,
+                                                          master.node_stiffness_cap[size_t(loc[size_t(a)])]));
       k = std::max(k, ci.soft_scale * floor);
     }
     k *= edge_weight(uint8_t(master.boundary_edges[size_t(best)] & ~master.concave_edges[size_t(best)]), bp.xi, bp.eta);

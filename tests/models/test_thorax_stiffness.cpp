@@ -75,7 +75,7 @@ void check(double h) {
   std::printf("  settled under gravity (%lld cycles): support / weight %.4f, kinetic energy %.3g J, spine %.2f mm towards the table; hub work %.3f J\n",
               static_cast<long long>(r.settle_cycles), r.support_over_weight, r.settle_kinetic_J, 1e3 * r.settle_spine_m, r.hub_work_J);
   std::printf("  hourglass / internal energy %.3f; largest part internal energies:", r.hourglass_over_internal);
-  for (const auto& [name, e] : r.top_parts) std::printf(" %s %.3f J", name.c_str(), e);
+  for (size_t i = 0; i < std::min<size_t>(10, r.top_parts.size()); ++i) std::printf(" %s %.3f J", r.top_parts[i].first.c_str(), r.top_parts[i].second);
   std::printf("\n");
   ASSERT_TRUE(r.reached) << "the hub did not reach the 25.4 mm stroke";
   ::testing::Test::RecordProperty("secant_N_per_mm", std::to_string(r.secant_Npmm));

@@ -78,6 +78,7 @@ struct Options {
   double gravity_mps2 = 9.80665;
   double settle_s = 0.15;
   double settle_damping_per_s = 60;
+  bool element_work = false;  // fill Result::element_work (per-hexahedron work of the push)
 };
 
 // Motion of one part at the stroke: reference volume, volume change sum V0 (J - 1) of its
@@ -100,7 +101,7 @@ struct Result {
   double surface_over_hub = 0; // skin surface displacement at the load axis / hub deflection at the stroke
   double spine_over_hub = 0;   // thoracic spine displacement at the load height (towards the table) / hub deflection
   double hourglass_over_internal = 0;  // hourglass / internal energy stored by the push (all parts)
-  std::vector<std::pair<std::string, double>> top_parts;  // the 10 largest part internal energies stored by the push (J)
+  std::vector<std::pair<std::string, double>> top_parts;  // every part's internal energy stored by the push (J), largest first
   std::vector<PartMotion> parts;  // every hexahedral part at the stroke
   occusim::fe::Energies energy;   // the model's energies at the stroke
   double hub_contact_J = 0, table_contact_J = 0;  // their shares of energy.contact since the push started (the rest: the torso's own interfaces)
@@ -119,7 +120,44 @@ struct Result {
   double wall_s = 0;
   bool reached = false;
   std::vector<std::array<double, 2>> curve;  // (d m, F N) samples
+  // Options::element_work: per hexahedron, the stress work of the push (J: the trapezoid rule in
+  // Green-Lagrange strain / second Piola-Kirchhoff stress over increments from the push's start
+  // to the stroke) and its centroid at the push's start (m, frame T).
+  std::vector<double> element_work_J;
+  std::vector<std::array<double, 3>> element_centroid_m;
+  std::vector<std::array<double, 3>> element_displacement_m;  // of the centroid, push start to stroke (m)
 };
+
+// Green-Lagrange strain E = (F^T F - I) / 2 and second Piola-Kirchhoff stress S = J F^-1 sigma F^-T
+// of hexahedron e at the state's time (tensor components xx, yy, zz, xy, yz, zx).
+inline void green_and_pk2(const occusim::fe::State& s, int32_t e, std::array<double, 6>& E, std::array<double, 6>& S) {
+  const double* F = &s.F[size_t(9 * e)];
+  const double* sg = &s.stress[size_t(6 * e)];
+  const double sig[3][3] = {{sg[0], sg[3], sg[5]}, {sg[3], sg[1], sg[4]}, {sg[5], sg[4], sg[2]}};
+  const double J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
+  const double Fi[3][3] = {{(F[4] * F[8] - F[5] * F[7]) / J, (F[2] * F[7] - F[1] * F[8]) / J, (F[1] * F[5] - F[2] * F[4]) / J},
+                           {(F[5] * F[6] - F[3] * F[8]) / J, (F[0] * F[8] - F[2] * F[6]) / J, (F[2] * F[3] - F[0] * F[5]) / J},
+                           {(F[3] * F[7] - F[4] * F[6]) / J, (F[1] * F[6] - F[0] * F[7]) / J, (F[0] * F[4] - F[1] * F[3]) / J}};
+  static constexpr int I[6] = {0, 1, 2, 0, 1, 2}, K[6] = {0, 1, 2, 1, 2, 0};
+  for (int c = 0; c < 6; ++c) {
+    const int i = I[c], k = K[c];
+    double ftf = 0, pk = 0;
+    for (int a = 0; a < 3; ++a) ftf += F[3 * a + i] * F[3 * a + k];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) pk += Fi[i][a] * sig[a][b] * Fi[k][b];
+    E[c] = 0.5 * (ftf - (i == k ? 1.0 : 0.0));
+    S[c] = J * pk;
+  }
+}
+
+// Work per reference volume between two states of an element, J/m^3: (S0 + S1)/2 : (E1 - E0)
+// (exact for a linear S-E law, to first order in the strain for the hypoelastic linear ones).
+inline double work_density(const std::array<double, 6>& E0, const std::array<double, 6>& S0, const std::array<double, 6>& E1,
+                           const std::array<double, 6>& S1) {
+  double w = 0;
+  for (int c = 0; c < 6; ++c) w += (c < 3 ? 1.0 : 2.0) * 0.5 * (S0[c] + S1[c]) * (E1[c] - E0[c]);
+  return w;
+}
 
 // Least-squares line F = a + b d through the curve's samples with lo <= d <= hi (n: how many).
 struct LineFit { double a = 0, b = 0; int n = 0; };
@@ -281,14 +319,41 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
   }
   const fe::Energies E_push = s.energy;  // at the start of the push
   const std::vector<fe::PartEnergy> parts_push = s.part_energy;
+  const int32_t num_hex = int32_t(m.V0.size());
+  std::vector<std::array<double, 6>> E_push_e, S_push_e;  // per hexahedron at the last work increment (Options::element_work)
+  if (o.element_work) {
+    E_push_e.resize(size_t(num_hex));
+    S_push_e.resize(size_t(num_hex));
+    r.element_centroid_m.assign(size_t(num_hex), {0, 0, 0});
+    r.element_work_J.assign(size_t(num_hex), 0.0);
+    for (int32_t e = 0; e < num_hex; ++e) {
+      green_and_pk2(s, e, E_push_e[size_t(e)], S_push_e[size_t(e)]);
+      for (int a = 0; a < 8; ++a)
+        for (int j = 0; j < 3; ++j) r.element_centroid_m[size_t(e)][size_t(j)] += s.x[size_t(3 * m.conn[size_t(8 * e + a)] + j)] / 8;
+    }
+  }
   const double hub_c0_J = s.analytic[ih].contact_energy_J, table_c0_J = s.analytic[it].contact_energy_J + s.analytic[it + 1].contact_energy_J;
   const double x_hub0 = s.analytic[ih].x_c[0];
   double x_contact = 0;
   bool touched = false;
   double d_prev = 0, F_prev = 0;
   double x_last = x_hub0, F_last = 0;  // the previous cycle's hub position and force (for the hub's work)
+  // Options::element_work: the push's stress work per hexahedron, summed over increments of
+  // kWorkEvery cycles (a hub travel of ~0.1 mm at most: small enough for the trapezoid rule at
+  // the large strains under the hub).
+  constexpr int kWorkEvery = 25;
+  auto accumulate_element_work = [&](const fe::State& st) {
+    for (int32_t e = 0; e < num_hex; ++e) {
+      std::array<double, 6> E1, S1;
+      green_and_pk2(st, e, E1, S1);
+      r.element_work_J[size_t(e)] += m.V0[size_t(e)] * work_density(E_push_e[size_t(e)], S_push_e[size_t(e)], E1, S1);
+      E_push_e[size_t(e)] = E1;
+      S_push_e[size_t(e)] = S1;
+    }
+  };
   solver.run(s, [&](const fe::Model&, const fe::State& st) {
     ++r.cycles;
+    if (o.element_work && r.cycles % kWorkEvery == 0) accumulate_element_work(st);
     const double F = -st.analytic[ih].force_N[0];
     const double xh = st.analytic[ih].x_c[0];
     r.hub_work_J += 0.5 * (F + F_last) * (x_last - xh);
@@ -316,8 +381,17 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
       for (size_t p = 0; p < st.part_energy.size(); ++p)
         r.top_parts.push_back({m.parts[p].name, st.part_energy[p].internal_J - parts_push[p].internal_J});
       std::sort(r.top_parts.begin(), r.top_parts.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-      if (r.top_parts.size() > 10) r.top_parts.resize(10);
+
       r.energy = E;
+      if (o.element_work) {
+        accumulate_element_work(st);
+        r.element_displacement_m.assign(size_t(num_hex), {0, 0, 0});
+        for (int32_t e = 0; e < num_hex; ++e) {
+          for (int a = 0; a < 8; ++a)
+            for (int j = 0; j < 3; ++j) r.element_displacement_m[size_t(e)][size_t(j)] += st.x[size_t(3 * m.conn[size_t(8 * e + a)] + j)] / 8;
+          for (int j = 0; j < 3; ++j) r.element_displacement_m[size_t(e)][size_t(j)] -= r.element_centroid_m[size_t(e)][size_t(j)];
+        }
+      }
       r.hub_contact_J = st.analytic[ih].contact_energy_J - hub_c0_J;
       r.table_contact_J = st.analytic[it].contact_energy_J + st.analytic[it + 1].contact_energy_J - table_c0_J;
       r.hub_share = r.hub_contact_J / std::max(r.hub_work_J, 1e-12);

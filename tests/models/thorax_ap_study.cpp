@@ -42,6 +42,31 @@ void override_material(models::Anatomy& a, const std::string& item) {
   else throw std::runtime_error("--material '" + item + "': field must be poisson, youngs, quasi_static_youngs, quasi_static_poisson, bulk or stress_scale");
 }
 
+// element, part, x_m, y_m, z_m (centroid at the push's start, frame T), work_J (the push's stress
+// work, thorax_ap::Result::element_work_J), ux_m, uy_m, uz_m (the centroid's displacement from the
+// push's start to the stroke); and prints, per part, that work's sum next to the
+// part's internal energy since the push (State::part_energy), a check of the per-element rule.
+void write_element_work(const std::string& path, const fe::Model& m, const thorax_ap::Result& r) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("--element-work: cannot write " + path);
+  std::fprintf(f, "element,part,x_m,y_m,z_m,work_J,ux_m,uy_m,uz_m\n");
+  std::vector<double> sum(m.parts.size(), 0.0);
+  for (size_t e = 0; e < r.element_work_J.size(); ++e) {
+    const auto& c = r.element_centroid_m[e];
+    const int32_t p = m.element_part[e];
+    sum[size_t(p)] += r.element_work_J[e];
+    const auto& u = r.element_displacement_m[e];
+    std::fprintf(f, "%lld,%s,%.5f,%.5f,%.5f,%.6e,%.6f,%.6f,%.6f\n", static_cast<long long>(m.element_id[e]), m.parts[size_t(p)].name.c_str(),
+                 c[0], c[1], c[2], r.element_work_J[e], u[0], u[1], u[2]);
+  }
+  std::fclose(f);
+  std::printf("element work written to %s; per part, sum of element work vs. part energy since the push (J):", path.c_str());
+  for (size_t i = 0; i < std::min<size_t>(10, r.top_parts.size()); ++i)
+    for (size_t p = 0; p < m.parts.size(); ++p)
+      if (m.parts[p].name == r.top_parts[i].first) std::printf(" %s %.3f/%.3f", m.parts[p].name.c_str(), sum[p], r.top_parts[i].second);
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,6 +75,7 @@ int main(int argc, char** argv) {
   std::string anatomy = models::default_anatomy_path();
   std::vector<std::string> materials;
   bool impact = false, shared = false;
+  std::string element_csv;
   thorax_ap::Options o;
   app.add_option("--size", size_mm, "element size, mm (20, 10, 5)")->capture_default_str();
   app.add_option("--anatomy", anatomy, "anatomy file")->capture_default_str();
@@ -68,6 +94,7 @@ int main(int argc, char** argv) {
   app.add_option("--settle", o.settle_s, "settling time before the push, s")->capture_default_str();
   app.add_option("--settle-damping", o.settle_damping_per_s, "mass-proportional damping while settling, 1/s")->capture_default_str();
   app.add_option("--threads", o.threads, "threads")->capture_default_str();
+  app.add_option("--element-work", element_csv, "write every hexahedron's work of the push to this CSV");
   app.add_option("--verbose-every", o.verbose_every, "print every N cycles (0: off)");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -77,6 +104,7 @@ int main(int argc, char** argv) {
     mo.quasi_static = !impact;
     if (shared) mo.organ_interfaces = models::MeshOptions::OrganInterfaces::Shared;
     models::TorsoModel tm = models::build_torso(a, 1e-3 * size_mm, mo);
+    o.element_work = !element_csv.empty();
     const thorax_ap::Result r = thorax_ap::run(tm, o);
     if (!r.reached) {
       std::fprintf(stderr, "thorax_ap_study: the hub did not reach the 25.4 mm stroke\n");
@@ -97,12 +125,20 @@ int main(int argc, char** argv) {
                 E.internal, E.hourglass, E.contact, r.hub_contact_J, r.table_contact_J, E.contact - r.hub_contact_J - r.table_contact_J,
                 E.kinetic, E.external, E.bulk_viscous, E.added_mass_kg);
     std::printf("since the push: hub springs / hub work %.4f, torso interfaces / hub work %.4f\n", r.hub_share, r.interfaces_share);
-    std::printf("largest part internal energies stored by the push (J):");
-    for (const auto& [name, e] : r.top_parts) std::printf(" %s %.3f", name.c_str(), e);
+    std::printf("part internal energies stored by the push, >= 5 mJ (J):");
+    for (const auto& [name, e] : r.top_parts)
+      if (e >= 0.005) std::printf(" %s %.3f", name.c_str(), e);
+    double ribs_J = 0, cartilage_J = 0;  // the rib cage's own share: ribs (cores and cortices), costal cartilage
+    for (const auto& [name, e] : r.top_parts) {
+      if (name.rfind("rib_", 0) == 0) ribs_J += e;
+      if (name.rfind("costal_cartilage", 0) == 0) cartilage_J += e;
+    }
+    std::printf("\nribs (cores and cortices) %.3f J, costal cartilage %.3f J", ribs_J, cartilage_J);
     std::printf("\n%-28s %10s %10s %8s %10s %10s %10s %8s\n", "part", "V0 cm3", "dV cm3", "dV/V0", "mean dx mm", "hg J", "KE J", "vmax m/s");
     for (const auto& p : r.parts)
       std::printf("%-28s %10.1f %10.2f %8.4f %10.2f %10.4f %10.4f %8.3f\n", p.name.c_str(), 1e6 * p.V0_m3, 1e6 * p.dV_m3,
                   p.dV_m3 / p.V0_m3, 1e3 * p.mean_dx_m, p.hourglass_J, p.kinetic_J, p.vmax_mps);
+    if (o.element_work) write_element_work(element_csv, tm.model, r);
     std::printf("d mm, F N:");
     double next = 0.0025;
     for (const auto& p : r.curve)
