@@ -12,7 +12,6 @@
 #include "occusim/fe/model.hpp"
 #include "occusim/fe/state.hpp"
 #include "rotation.hpp"
-#include "soft_floor.hpp"
 
 namespace occusim::fe {
 
@@ -434,8 +433,8 @@ double analytic_contact(const Model& m, std::vector<AnalyticBodyState>& bodies, 
       mul(st.R, nb, nw);
       double k = b.slave_k[si];
       if (b.soft_scale > 0 && dt > 0) {
-        const double cap = detail::node_cap_from_dt(m.mass[n], b.slave_dt_s[si]);
-        k = std::max(k, b.soft_scale * detail::soft_floor_margin(m.mass[n], 1.0 / (dt * dt), cap));
+        const double r_dt = dt / b.slave_dt_s[si];  // soft_floor.hpp's margin, in terms of the slave's dt
+        k = std::max(k, b.soft_scale * m.mass[n] * (1 - r_dt * r_dt) / (dt * dt));
       }
       double fn = -k * phi;
       // Contact point on the surface and its velocity.

@@ -78,7 +78,7 @@ struct Options {
   double gravity_mps2 = 9.80665;
   double settle_s = 0.15;
   double settle_damping_per_s = 60;
-  bool element_work = false;  // fill Result::element_work (per-hexahedron work of the push)
+  bool element_work = false;  // fill Result::element_work_J, element_centroid_m, element_displacement_m
 };
 
 // Motion of one part at the stroke: reference volume, volume change sum V0 (J - 1) of its
@@ -128,13 +128,26 @@ struct Result {
   std::vector<std::array<double, 3>> element_displacement_m;  // of the centroid, push start to stroke (m)
 };
 
+// Determinant of a row-major 3x3 matrix (an element's deformation gradient: its volume ratio J).
+inline double det3(const double* F) {
+  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
+}
+
+// Centroid (mean of the 8 nodes) of hexahedron e at positions x (3N, m).
+inline std::array<double, 3> centroid(const occusim::fe::Model& m, const std::vector<double>& x, int32_t e) {
+  std::array<double, 3> c{0, 0, 0};
+  for (int a = 0; a < 8; ++a)
+    for (int j = 0; j < 3; ++j) c[size_t(j)] += x[size_t(3 * m.conn[size_t(8 * e + a)] + j)] / 8;
+  return c;
+}
+
 // Green-Lagrange strain E = (F^T F - I) / 2 and second Piola-Kirchhoff stress S = J F^-1 sigma F^-T
 // of hexahedron e at the state's time (tensor components xx, yy, zz, xy, yz, zx).
 inline void green_and_pk2(const occusim::fe::State& s, int32_t e, std::array<double, 6>& E, std::array<double, 6>& S) {
   const double* F = &s.F[size_t(9 * e)];
   const double* sg = &s.stress[size_t(6 * e)];
   const double sig[3][3] = {{sg[0], sg[3], sg[5]}, {sg[3], sg[1], sg[4]}, {sg[5], sg[4], sg[2]}};
-  const double J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
+  const double J = det3(F);
   const double Fi[3][3] = {{(F[4] * F[8] - F[5] * F[7]) / J, (F[2] * F[7] - F[1] * F[8]) / J, (F[1] * F[5] - F[2] * F[4]) / J},
                            {(F[5] * F[6] - F[3] * F[8]) / J, (F[0] * F[8] - F[2] * F[6]) / J, (F[2] * F[3] - F[0] * F[5]) / J},
                            {(F[3] * F[7] - F[4] * F[6]) / J, (F[1] * F[6] - F[0] * F[7]) / J, (F[0] * F[4] - F[1] * F[3]) / J}};
@@ -324,12 +337,11 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
   if (o.element_work) {
     E_push_e.resize(size_t(num_hex));
     S_push_e.resize(size_t(num_hex));
-    r.element_centroid_m.assign(size_t(num_hex), {0, 0, 0});
+    r.element_centroid_m.resize(size_t(num_hex));
     r.element_work_J.assign(size_t(num_hex), 0.0);
     for (int32_t e = 0; e < num_hex; ++e) {
       green_and_pk2(s, e, E_push_e[size_t(e)], S_push_e[size_t(e)]);
-      for (int a = 0; a < 8; ++a)
-        for (int j = 0; j < 3; ++j) r.element_centroid_m[size_t(e)][size_t(j)] += s.x[size_t(3 * m.conn[size_t(8 * e + a)] + j)] / 8;
+      r.element_centroid_m[size_t(e)] = centroid(m, s.x, e);
     }
   }
   const double hub_c0_J = s.analytic[ih].contact_energy_J, table_c0_J = s.analytic[it].contact_energy_J + s.analytic[it + 1].contact_energy_J;
@@ -381,15 +393,13 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
       for (size_t p = 0; p < st.part_energy.size(); ++p)
         r.top_parts.push_back({m.parts[p].name, st.part_energy[p].internal_J - parts_push[p].internal_J});
       std::sort(r.top_parts.begin(), r.top_parts.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-
       r.energy = E;
       if (o.element_work) {
         accumulate_element_work(st);
-        r.element_displacement_m.assign(size_t(num_hex), {0, 0, 0});
+        r.element_displacement_m.resize(size_t(num_hex));
         for (int32_t e = 0; e < num_hex; ++e) {
-          for (int a = 0; a < 8; ++a)
-            for (int j = 0; j < 3; ++j) r.element_displacement_m[size_t(e)][size_t(j)] += st.x[size_t(3 * m.conn[size_t(8 * e + a)] + j)] / 8;
-          for (int j = 0; j < 3; ++j) r.element_displacement_m[size_t(e)][size_t(j)] -= r.element_centroid_m[size_t(e)][size_t(j)];
+          const std::array<double, 3> c = centroid(m, st.x, e);
+          for (int j = 0; j < 3; ++j) r.element_displacement_m[size_t(e)][size_t(j)] = c[size_t(j)] - r.element_centroid_m[size_t(e)][size_t(j)];
         }
       }
       r.hub_contact_J = st.analytic[ih].contact_energy_J - hub_c0_J;
@@ -403,8 +413,7 @@ inline Result run(occusim::models::TorsoModel& tm, const Options& o = {}) {
         double dx = 0;
         for (int32_t e = p.first_element; e < p.first_element + p.num_elements; ++e) {
           const double* Fe = &st.F[size_t(9 * e)];
-          const double J = Fe[0] * (Fe[4] * Fe[8] - Fe[5] * Fe[7]) - Fe[1] * (Fe[3] * Fe[8] - Fe[5] * Fe[6]) +
-                           Fe[2] * (Fe[3] * Fe[7] - Fe[4] * Fe[6]);
+          const double J = det3(Fe);
           const double V0 = m.V0[size_t(e)];
           double ux = 0;
           for (int a = 0; a < 8; ++a) {

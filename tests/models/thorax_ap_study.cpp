@@ -61,9 +61,10 @@ void write_element_work(const std::string& path, const fe::Model& m, const thora
   }
   std::fclose(f);
   std::printf("element work written to %s; per part, sum of element work vs. part energy since the push (J):", path.c_str());
-  for (size_t i = 0; i < std::min<size_t>(10, r.top_parts.size()); ++i)
-    for (size_t p = 0; p < m.parts.size(); ++p)
-      if (m.parts[p].name == r.top_parts[i].first) std::printf(" %s %.3f/%.3f", m.parts[p].name.c_str(), sum[p], r.top_parts[i].second);
+  for (size_t i = 0; i < std::min<size_t>(10, r.top_parts.size()); ++i) {
+    const auto& [name, e] = r.top_parts[i];
+    std::printf(" %s %.3f/%.3f", name.c_str(), sum[size_t(m.find_part(name))], e);
+  }
   std::printf("\n");
 }
 
